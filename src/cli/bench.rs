@@ -1,0 +1,115 @@
+//! `grainbox bench core`: speed of the event loop on fixed scenes (one core).
+
+use std::time::Instant;
+
+use clap::{Args, ValueEnum};
+
+use super::CliError;
+use crate::sim::{BaseModel, SimParams, Simulation};
+
+/// Which benchmark.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum Suite {
+    /// Event-loop speed: dense elastic disks, the paper scene, scaling with N.
+    Core,
+}
+
+/// Flags of `grainbox bench`.
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// The benchmark to run.
+    #[arg(value_enum)]
+    pub suite: Suite,
+    /// Wall seconds per measurement.
+    #[arg(long, default_value_t = 3.0)]
+    pub seconds: f64,
+}
+
+/// Dense elastic disks without gravity at packing fraction `nu` in a square box.
+pub fn dense_elastic(n: usize, nu: f64) -> SimParams {
+    let side = (n as f64 * std::f64::consts::PI / 4.0 / nu).sqrt();
+    SimParams {
+        n,
+        lx: side,
+        ly: side,
+        g_eff: Some(0.0),
+        alpha: 1.0,
+        alpha_w: 1.0,
+        base: BaseModel::Elastic,
+        init_t: Some(1.0e4),
+        ..SimParams::default()
+    }
+}
+
+struct Measured {
+    events: f64,
+    collisions: f64,
+    sim_per_wall: f64,
+}
+
+/// Runs `sim` for about `seconds` of wall time after a short warm-up.
+fn measure(sim: &mut Simulation, seconds: f64) -> Measured {
+    // Warm-up: let the lattice melt.
+    sim.run_events(20 * sim.len() as u64);
+    let (c0, t0) = (*sim.counters(), sim.time());
+    let clock = Instant::now();
+    let chunk = 200_000;
+    while clock.elapsed().as_secs_f64() < seconds {
+        sim.run_events(chunk);
+    }
+    let wall = clock.elapsed().as_secs_f64();
+    let c = *sim.counters();
+    Measured {
+        events: (c.total() - c0.total()) as f64 / wall,
+        collisions: (c.disk_disk - c0.disk_disk) as f64 / wall,
+        sim_per_wall: (sim.time() - t0) / wall,
+    }
+}
+
+fn row(name: &str, m: &Measured) {
+    println!(
+        "{name:<44} {:>9.3} {:>9.3} {:>12.1}",
+        m.events / 1e6,
+        m.collisions / 1e6,
+        m.sim_per_wall
+    );
+}
+
+/// Runs `grainbox bench`.
+pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
+    match args.suite {
+        Suite::Core => core(args.seconds),
+    }
+}
+
+fn core(seconds: f64) -> Result<(), CliError> {
+    let new = |p: SimParams| Simulation::new(p, 1).map_err(|e| CliError::BadInput(e.to_string()));
+    println!(
+        "{:<44} {:>9} {:>9} {:>12}",
+        "scene", "Mev/s", "Mcoll/s", "sim s/wall s"
+    );
+    let mut dense = new(dense_elastic(10_000, 0.5))?;
+    let m = measure(&mut dense, seconds);
+    row("dense elastic ν=0.5 N=1e4 g=0", &m);
+    let paper = SimParams {
+        n: 2000,
+        lx: 720.0,
+        ..SimParams::default()
+    };
+    let mut sim = new(paper)?;
+    sim.advance(5.0);
+    row("paper scene N=2000 lx=720", &measure(&mut sim, seconds));
+    let mut sim = new(SimParams::default())?;
+    row("experiment N=1000 lx=175", &measure(&mut sim, seconds));
+    let mut small = new(dense_elastic(1_000, 0.5))?;
+    let m3 = measure(&mut small, seconds);
+    row("dense elastic ν=0.5 N=1e3 g=0", &m3);
+    let mut large = new(dense_elastic(100_000, 0.5))?;
+    let m5 = measure(&mut large, seconds);
+    row("dense elastic ν=0.5 N=1e5 g=0", &m5);
+    println!(
+        "events/s ratio N=1e3 / N=1e5: {:.2} (target ≤ 1.5)",
+        m3.events / m5.events
+    );
+    Ok(())
+}

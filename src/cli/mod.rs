@@ -1,0 +1,106 @@
+//! The native command line: `grainbox run`, `scenes`, `bench`.
+//!
+//! Errors in flags and values print a message that names the flag or key and exit with
+//! code 2.
+
+mod bench;
+mod run;
+mod samplers;
+mod scenes;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Exit code for bad input.
+const BAD_INPUT: u8 = 2;
+
+/// grainbox: event-driven simulation of convection in vibrated granular gases.
+#[derive(Parser, Debug)]
+#[command(name = "grainbox", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Runs one simulation headless and writes summary.json and series.csv.
+    Run(run::RunArgs),
+    /// Lists the built-in scenes and their parameters.
+    Scenes,
+    /// Measures speed (`core`).
+    Bench(bench::BenchArgs),
+}
+
+/// Runs the command line with `std::env::args()`.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { BAD_INPUT } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match cli.command {
+        Command::Run(args) => run::run(&args),
+        Command::Scenes => {
+            scenes::print();
+            Ok(())
+        }
+        Command::Bench(args) => bench::bench(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(CliError::BadInput(msg)) => {
+            eprintln!("grainbox: error: {msg}");
+            ExitCode::from(BAD_INPUT)
+        }
+        Err(CliError::Io(msg)) => {
+            eprintln!("grainbox: {msg}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// What went wrong in a command.
+#[derive(Debug)]
+pub enum CliError {
+    /// Bad flags or values (exit code 2).
+    BadInput(String),
+    /// Could not write output (exit code 1).
+    Io(String),
+}
+
+impl From<std::io::Error> for CliError {
+    fn from(e: std::io::Error) -> Self {
+        Self::Io(e.to_string())
+    }
+}
+
+/// Parses `key=value` pairs onto the parameters of `scene`, in order.
+pub fn resolve_params(scene: &str, sets: &[String]) -> Result<crate::sim::SimParams, CliError> {
+    let mut params = crate::sim::scenes::find(scene)
+        .ok_or_else(|| {
+            CliError::BadInput(format!(
+                "--scene {scene}: unknown scene; known scenes: {}",
+                crate::sim::scenes::names()
+            ))
+        })?
+        .params;
+    for set in sets {
+        let Some((key, value)) = set.split_once('=') else {
+            return Err(CliError::BadInput(format!(
+                "--set {set}: expected key=value (e.g. --set alpha_w=0.5)"
+            )));
+        };
+        params
+            .set(key.trim(), value)
+            .map_err(|e| CliError::BadInput(format!("--set {set}: {e}")))?;
+    }
+    params
+        .validate()
+        .map_err(|e| CliError::BadInput(format!("{e}")))?;
+    Ok(params)
+}

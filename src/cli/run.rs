@@ -1,0 +1,171 @@
+//! `grainbox run`: one headless simulation, written to `DIR/summary.json` and
+//! `DIR/series.csv`.
+
+use std::io::Write as _;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+use serde_json::json;
+
+use super::samplers::RunSampler;
+use super::{CliError, resolve_params};
+use crate::sim::Simulation;
+
+/// Flags of `grainbox run`.
+#[derive(Args, Debug)]
+#[command(group(clap::ArgGroup::new("length").required(true).args(["time", "events"])))]
+pub struct RunArgs {
+    /// Built-in scene to start from (see `grainbox scenes`).
+    #[arg(long, default_value = "experiment")]
+    pub scene: String,
+    /// Override a parameter, `key=value` (repeatable), e.g. `--set alpha_w=0.5`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Seed of the run's random stream.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Simulated time to measure for, s (after the warm-up).
+    #[arg(long)]
+    pub time: Option<f64>,
+    /// Number of events to measure for (after the warm-up).
+    #[arg(long)]
+    pub events: Option<u64>,
+    /// Simulated warm-up time before measuring, s.
+    #[arg(long, default_value_t = 0.0)]
+    pub warmup: f64,
+    /// Interval of the rows of series.csv, simulated s.
+    #[arg(long, default_value_t = 0.1)]
+    pub series_dt: f64,
+    /// Interval of the density-profile samples, simulated s.
+    #[arg(long, default_value_t = 0.02)]
+    pub sample_dt: f64,
+    /// Output directory (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+fn positive(flag: &str, v: f64) -> Result<f64, CliError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(CliError::BadInput(format!(
+            "{flag} {v}: must be a positive number"
+        )))
+    }
+}
+
+/// Runs `grainbox run`.
+pub fn run(args: &RunArgs) -> Result<(), CliError> {
+    let params = resolve_params(&args.scene, &args.sets)?;
+    if let Some(t) = args.time {
+        positive("--time", t)?;
+    }
+    if !(args.warmup.is_finite() && args.warmup >= 0.0) {
+        return Err(CliError::BadInput(format!(
+            "--warmup {}: must be ≥ 0",
+            args.warmup
+        )));
+    }
+    positive("--series-dt", args.series_dt)?;
+    positive("--sample-dt", args.sample_dt)?;
+    let mut sim =
+        Simulation::new(params, args.seed).map_err(|e| CliError::BadInput(e.to_string()))?;
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| CliError::Io(format!("cannot create {}: {e}", args.out.display())))?;
+
+    if args.warmup > 0.0 {
+        sim.advance(args.warmup);
+    }
+    sim.enable_observables();
+    sim.reset_measurements();
+    let start_counters = *sim.counters();
+    let energy_initial = sim.kinetic_energy() + sim.potential_energy();
+    let bin = 5.0f64.min(params.ly / 20.0);
+    let mut sampler = RunSampler::new(&sim, args.series_dt, args.sample_dt, bin);
+    let t0 = sim.time();
+
+    let clock = Instant::now();
+    match (args.time, args.events) {
+        (Some(t), _) => {
+            sim.run(t0 + t, u64::MAX, &mut sampler);
+        }
+        (None, Some(n)) => {
+            sim.run(f64::INFINITY, n, &mut sampler);
+        }
+        (None, None) => unreachable!("clap requires --time or --events"),
+    }
+    let wall = clock.elapsed().as_secs_f64();
+
+    let sim_time = sim.time() - t0;
+    let c = *sim.counters();
+    let obs = sim.observables().copied().unwrap_or_default();
+    let n = sim.len() as f64;
+    let temperature_mean = if obs.span > 0.0 {
+        obs.kinetic_integral / obs.span / n
+    } else {
+        obs.kinetic / n
+    };
+    let imp = sim.impulses();
+    let rate = |v: f64| if imp.span > 0.0 { v / imp.span } else { 0.0 };
+    let validation = sim.validate();
+    let summary = json!({
+        "scene": args.scene,
+        "seed": args.seed,
+        "params": params.resolved_json(),
+        "effects": sim.effects().active(),
+        "warmup": args.warmup,
+        "sim_time": sim_time,
+        "wall_time_s": wall,
+        "events": {
+            "total": c.total() - start_counters.total(),
+            "disk_disk": c.disk_disk - start_counters.disk_disk,
+            "side_wall": c.side_wall - start_counters.side_wall,
+            "base": c.base - start_counters.base,
+            "top": c.top - start_counters.top,
+            "cell": c.cell - start_counters.cell,
+            "other": c.other() - start_counters.other(),
+            "stale": c.stale - start_counters.stale,
+        },
+        "events_per_wall_s": (c.total() - start_counters.total()) as f64 / wall.max(1e-9),
+        "temperature_mean": temperature_mean,
+        "energy": {
+            "total_initial": energy_initial,
+            "total_final": sim.kinetic_energy() + sim.potential_energy(),
+        },
+        "impulse_rate": { "base": rate(imp.base), "top": rate(imp.top) },
+        "weight": n * sim.effects().gravity,
+        "profile_y": { "bin": bin, "density": sampler.density(&sim), "samples": sampler.samples },
+        "validation": {
+            "max_overlap": validation.max_overlap,
+            "escaped": validation.escaped,
+            "nan": validation.nan,
+            "queue_errors": validation.queue_errors,
+        },
+    });
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| CliError::Io(e.to_string()))?;
+    std::fs::write(args.out.join("summary.json"), text + "\n")?;
+
+    let mut csv = std::io::BufWriter::new(std::fs::File::create(args.out.join("series.csv"))?);
+    writeln!(
+        csv,
+        "t,temperature,kinetic,potential,mean_height,collisions"
+    )?;
+    for r in &sampler.rows {
+        writeln!(
+            csv,
+            "{},{},{},{},{},{}",
+            r.t, r.temperature, r.kinetic, r.potential, r.mean_height, r.collisions
+        )?;
+    }
+    csv.flush()?;
+    eprintln!(
+        "grainbox: {:.3} s simulated in {:.2} s wall ({} events, {:.2} M events/s); wrote {}",
+        sim_time,
+        wall,
+        c.total() - start_counters.total(),
+        (c.total() - start_counters.total()) as f64 / wall.max(1e-9) / 1e6,
+        args.out.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,19 @@
+//! grainbox: an exact event-driven simulation of inelastic hard disks under gravity in a
+//! vibrated box, and an egui app that shows the convection it makes.
+//!
+//! # Conventions
+//! - Lengths in mm (one disk diameter σ = 1 mm), time in s, velocities in mm/s, mass 1.
+//! - x runs from the left wall (x = 0) to the right (x = `lx`); y runs up from the base
+//!   (y = 0) to the top wall (y = `ly`). Gravity points towards −y.
+//! - Temperature is per degree of freedom and mass-free: T = ⟨|v − u|²⟩ / 2 (mm²/s²).
+//!
+//! [`sim`] is the simulation core: plain f64, seeded, no UI or web crates, the same on
+//! native and wasm32. [`app`] is the egui app on top of it.
+
+pub mod app;
+pub mod sim;
+
+#[cfg(not(target_arch = "wasm32"))]
+pub mod cli;
+
+pub use app::GrainboxApp;
