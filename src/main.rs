@@ -56,7 +56,9 @@ fn main() {
     // the panic to the console.
     let default_hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
-        show_error(&format!("grainbox has crashed: {info}"));
+        show_error(&format!(
+            "grainbox has crashed: {info}\n\n             Reload the page to start again. The browser's developer console has the details."
+        ));
         default_hook(info);
     }));
 
@@ -79,7 +81,7 @@ fn main() {
             .start(
                 canvas,
                 web_options,
-                Box::new(|_cc| Ok(Box::new(PanicApp(0)))),
+                Box::new(|cc| Ok(Box::new(grainbox::GrainboxApp::new(cc)))),
             )
             .await;
 
@@ -130,18 +132,4 @@ fn html_escape(text: &str) -> String {
         }
     }
     out
-}
-
-#[cfg(target_arch = "wasm32")]
-struct PanicApp(u32);
-#[cfg(target_arch = "wasm32")]
-impl eframe::App for PanicApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        self.0 += 1;
-        ui.label("about to panic");
-        ui.ctx().request_repaint();
-        if self.0 > 30 {
-            panic!("deliberate test panic after {} frames", self.0);
-        }
-    }
 }

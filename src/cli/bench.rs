@@ -111,5 +111,11 @@ fn core(seconds: f64) -> Result<(), CliError> {
         "events/s ratio N=1e3 / N=1e5: {:.2} (target ≤ 1.5)",
         m3.events / m5.events
     );
+    println!();
+    println!("queue, hold workload (M holds/s)    tournament tree   indexed binary heap");
+    for n in [1_000, 10_000, 100_000] {
+        let (tree, heap) = super::bench_queue::hold_rates(n, 3_000_000);
+        println!("N = {n:<8}                         {tree:>15.2} {heap:>21.2}");
+    }
     Ok(())
 }

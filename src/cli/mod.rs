@@ -4,6 +4,7 @@
 //! code 2.
 
 mod bench;
+mod bench_queue;
 mod run;
 mod samplers;
 mod scenes;

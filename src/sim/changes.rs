@@ -158,7 +158,7 @@ impl Simulation {
         }
         let mut next = self.clone();
         next.pending = None;
-        next.apply(p)?;
+        next.apply(p).map_err(|e| self.blame(&p, e))?;
         *self = next;
         Ok(())
     }
@@ -167,7 +167,27 @@ impl Simulation {
     fn check(&self, p: &SimParams) -> Result<(), ParamError> {
         let mut probe = self.clone();
         probe.pending = None;
-        probe.apply(*p)
+        probe.apply(*p).map_err(|e| self.blame(p, e))
+    }
+
+    /// Names the changed key in a "does not fit" error: a smaller box is refused as a
+    /// bad `lx` (or `ly`, ...), not as a bad `n`.
+    fn blame(&self, p: &SimParams, mut e: ParamError) -> ParamError {
+        if e.key == "n" && p.n == self.params.n {
+            let old = &self.params;
+            let changed = [
+                ("lx", p.lx != old.lx),
+                ("ly", p.ly != old.ly),
+                ("wall_angle", p.wall_angle != old.wall_angle),
+                ("amp", p.amp != old.amp),
+                ("base", p.base != old.base),
+                ("top", p.top != old.top),
+            ];
+            if let Some((key, _)) = changed.iter().find(|(_, c)| *c) {
+                e.key = (*key).to_owned();
+            }
+        }
+        e
     }
 
     /// Applies a deferred change (the piston has reached its safe height).

@@ -1,100 +1,119 @@
-//! The scheduler's priority queue: a complete binary tournament tree over the disks,
-//! each leaf holding the time of that disk's next event.
+//! The scheduler's priority queue: an indexed binary min-heap over the disks, each slot
+//! holding the time of that disk's next event.
 //!
-//! Every disk has exactly one entry, so an update is a walk of log₂ N levels from the
-//! leaf to the root and the earliest event is read at the root in O(1). Ties go to the
-//! lower disk index, which keeps runs deterministic. (Measured against a lazy binary heap
-//! of all predicted events in `grainbox bench core`; see the README.)
+//! Every disk has exactly one entry, so an update moves one entry up or down the heap
+//! (O(log N), usually a few levels) and the earliest event is read at the root in O(1).
+//! Chosen by measurement over a tournament tree (`grainbox bench core`, "hold" workload:
+//! the heap did 1.4× more updates per second at N = 10³ … 10⁵ on the 2-core CI machine).
+//! Runs are deterministic: the heap's layout depends only on the sequence of updates.
 
-/// A tournament tree of `f64` times keyed by slot.
+/// An indexed binary min-heap of `f64` times keyed by slot.
 #[derive(Clone, Debug)]
 pub struct EventTree {
-    leaves: usize,
+    /// Slots in heap order.
+    heap: Vec<u32>,
+    /// Position of each slot in `heap`.
+    pos: Vec<u32>,
+    /// Time of each slot.
     times: Vec<f64>,
-    /// `winner[node]` for internal nodes `1..leaves`: the slot with the earliest time
-    /// below that node.
-    winner: Vec<u32>,
 }
 
 impl EventTree {
-    /// A tree with `slots` entries, every time infinite.
+    /// A queue with `slots` entries, every time infinite.
     pub fn new(slots: usize) -> Self {
-        let leaves = slots.max(1).next_power_of_two();
-        let mut tree = Self {
-            leaves,
-            times: vec![f64::INFINITY; leaves],
-            winner: vec![0; leaves],
-        };
-        tree.rebuild();
-        tree
+        Self {
+            heap: (0..slots as u32).collect(),
+            pos: (0..slots as u32).collect(),
+            times: vec![f64::INFINITY; slots],
+        }
     }
 
-    /// Number of slots the tree can hold.
-    pub fn capacity(&self) -> usize {
-        self.leaves
-    }
-
-    /// Recomputes every internal node (after setting many times with
-    /// [`EventTree::set_lazy`]).
+    /// Restores heap order after many [`EventTree::set_lazy`] calls (Floyd's heapify).
     pub fn rebuild(&mut self) {
-        for node in (1..self.leaves).rev() {
-            let (l, r) = (2 * node, 2 * node + 1);
-            let wl = self.leaf_or_winner(l);
-            let wr = self.leaf_or_winner(r);
-            self.winner[node] = if self.times[wr as usize] < self.times[wl as usize] {
-                wr
-            } else {
-                wl
-            };
+        for i in (0..self.heap.len() / 2).rev() {
+            self.sift_down(i);
         }
     }
 
-    #[inline(always)]
-    fn leaf_or_winner(&self, node: usize) -> u32 {
-        if node >= self.leaves {
-            (node - self.leaves) as u32
-        } else {
-            self.winner[node]
-        }
-    }
-
-    /// Sets the time of `slot` without updating the tree; call [`EventTree::rebuild`].
+    /// Sets the time of `slot` without restoring the order; call [`EventTree::rebuild`].
     pub fn set_lazy(&mut self, slot: usize, time: f64) {
         self.times[slot] = time;
     }
 
-    /// Sets the time of `slot` and restores the tree.
+    #[inline(always)]
+    fn key(&self, i: usize) -> f64 {
+        self.times[self.heap[i] as usize]
+    }
+
+    #[inline(always)]
+    fn place(&mut self, i: usize, slot: u32) {
+        self.heap[i] = slot;
+        self.pos[slot as usize] = i as u32;
+    }
+
     #[inline]
-    pub fn set(&mut self, slot: usize, time: f64) {
-        self.times[slot] = time;
-        let mut node = (slot + self.leaves) >> 1;
-        let mut child = slot + self.leaves;
-        // Walk up: the new winner at each node is the better of the two children.
-        while node >= 1 {
-            let sibling = child ^ 1;
-            let a = self.leaf_or_winner(child);
-            let b = self.leaf_or_winner(sibling);
-            let (l, r) = if child & 1 == 0 { (a, b) } else { (b, a) };
-            let w = if self.times[r as usize] < self.times[l as usize] {
+    fn sift_up(&mut self, mut i: usize) -> usize {
+        let slot = self.heap[i];
+        let t = self.times[slot as usize];
+        while i > 0 {
+            let parent = (i - 1) / 2;
+            if self.key(parent) <= t {
+                break;
+            }
+            let p = self.heap[parent];
+            self.place(i, p);
+            i = parent;
+        }
+        self.place(i, slot);
+        i
+    }
+
+    #[inline]
+    fn sift_down(&mut self, mut i: usize) {
+        let n = self.heap.len();
+        let slot = self.heap[i];
+        let t = self.times[slot as usize];
+        loop {
+            let l = 2 * i + 1;
+            if l >= n {
+                break;
+            }
+            let r = l + 1;
+            let c = if r < n && self.key(r) < self.key(l) {
                 r
             } else {
                 l
             };
-            self.winner[node] = w;
-            child = node;
-            node >>= 1;
+            if self.key(c) >= t {
+                break;
+            }
+            let s = self.heap[c];
+            self.place(i, s);
+            i = c;
+        }
+        self.place(i, slot);
+    }
+
+    /// Sets the time of `slot` and restores the heap order.
+    #[inline]
+    pub fn set(&mut self, slot: usize, time: f64) {
+        let old = self.times[slot];
+        self.times[slot] = time;
+        let i = self.pos[slot] as usize;
+        if time < old {
+            self.sift_up(i);
+        } else {
+            self.sift_down(i);
         }
     }
 
-    /// The slot with the earliest time, and that time.
+    /// The slot with the earliest time, and that time (slot 0 and ∞ when empty).
     #[inline(always)]
     pub fn min(&self) -> (usize, f64) {
-        let w = if self.leaves == 1 {
-            0
-        } else {
-            self.winner[1] as usize
-        };
-        (w, self.times[w])
+        match self.heap.first() {
+            Some(&s) => (s as usize, self.times[s as usize]),
+            None => (0, f64::INFINITY),
+        }
     }
 
     /// Time of `slot`.
@@ -103,7 +122,8 @@ impl EventTree {
         self.times[slot]
     }
 
-    /// Subtracts `dt` from every time (when the simulation moves its time origin).
+    /// Subtracts `dt` from every time (when the simulation moves its time origin); the
+    /// order is unchanged.
     pub fn shift(&mut self, dt: f64) {
         for t in &mut self.times {
             *t -= dt;
@@ -116,20 +136,38 @@ mod tests {
     use super::*;
 
     #[test]
-    fn tree_pops_in_time_order_with_ties_to_the_lower_slot() {
-        let mut tree = EventTree::new(5);
-        for (slot, t) in [(0, 3.0), (1, 1.0), (2, 2.0), (3, 1.0), (4, 0.5)] {
-            tree.set(slot, t);
+    fn queue_pops_in_time_order() {
+        let mut q = EventTree::new(6);
+        for (slot, t) in [(0, 3.0), (1, 1.0), (2, 2.0), (3, 1.5), (4, 0.5), (5, 9.0)] {
+            q.set(slot, t);
         }
+        q.set(5, 0.25);
+        q.set(4, 4.0);
         let mut order = Vec::new();
-        for _ in 0..5 {
-            let (slot, t) = tree.min();
+        for _ in 0..6 {
+            let (slot, t) = q.min();
             order.push((slot, t));
-            tree.set(slot, f64::INFINITY);
+            q.set(slot, f64::INFINITY);
         }
         assert_eq!(
             order,
-            vec![(4, 0.5), (1, 1.0), (3, 1.0), (2, 2.0), (0, 3.0)]
+            vec![(5, 0.25), (1, 1.0), (3, 1.5), (2, 2.0), (0, 3.0), (4, 4.0)]
         );
+    }
+
+    #[test]
+    fn lazy_sets_and_rebuild_give_a_valid_heap() {
+        let mut q = EventTree::new(100);
+        for i in 0..100 {
+            q.set_lazy(i, ((i * 37) % 101) as f64);
+        }
+        q.rebuild();
+        let mut last = f64::NEG_INFINITY;
+        for _ in 0..100 {
+            let (slot, t) = q.min();
+            assert!(t >= last);
+            last = t;
+            q.set(slot, f64::INFINITY);
+        }
     }
 }

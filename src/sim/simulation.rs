@@ -112,6 +112,47 @@ impl Simulation {
         Ok(sim)
     }
 
+    /// A simulation of `params` with the disks given explicitly as (x, y, vx, vy) in mm and
+    /// mm/s (`params.n` is replaced by their number). Disks must lie inside the box and
+    /// must not overlap.
+    pub fn from_disks(
+        mut params: SimParams,
+        seed: u64,
+        disks: &[(f64, f64, f64, f64)],
+    ) -> Result<Self, ParamError> {
+        params.n = disks.len();
+        let mut sim = Self::new(SimParams { n: 1, ..params }, seed)?;
+        let floor = sim.effects.base.height(0.0);
+        for (k, &(x, y, vx, vy)) in disks.iter().enumerate() {
+            if ![x, y, vx, vy].iter().all(|v| v.is_finite()) {
+                return Err(ParamError::new(
+                    "n",
+                    format!("disk {k} has a non-finite value"),
+                ));
+            }
+            if !sim.geom.contains(x, y, 0.0) || y < floor + RADIUS {
+                return Err(ParamError::new(
+                    "n",
+                    format!("disk {k} at ({x}, {y}) is outside the box"),
+                ));
+            }
+        }
+        sim.params = params;
+        sim.disks = disks
+            .iter()
+            .map(|&(x, y, vx, vy)| Disk::new(x, y, vx, vy, 0.0))
+            .collect();
+        sim.rebuild();
+        let v = sim.validate();
+        if v.max_overlap > 1e-12 {
+            return Err(ParamError::new(
+                "n",
+                format!("disks overlap by {:.3e} mm", v.max_overlap),
+            ));
+        }
+        Ok(sim)
+    }
+
     /// Rebuilds the cell grid, the event tree and every prediction from the disks' current
     /// state (all disks must be at the current time).
     pub(super) fn rebuild(&mut self) {
@@ -619,6 +660,10 @@ impl Simulation {
             d.last -= shift;
         }
         self.tree.shift(shift);
+        for e in &mut self.next {
+            e.t -= shift;
+            e.cross_t -= shift;
+        }
         self.friction_next -= shift;
         if let Base::Piston(p) = &mut self.effects.base {
             p.phase0 = (p.phase0 + p.omega * shift) % (2.0 * std::f64::consts::PI);

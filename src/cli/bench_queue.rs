@@ -1,0 +1,135 @@
+//! The queue comparison of `grainbox bench core`: the indexed binary heap the core uses
+//! against a tournament tree (the other common choice for one-event-per-particle
+//! EDMD), on the classic "hold" workload of event-driven codes: pop the earliest slot,
+//! give it and one random partner new times a random interval ahead.
+
+use std::time::Instant;
+
+use crate::sim::queue::EventTree as IndexedHeapCore;
+use crate::sim::rng::SimRng;
+
+/// A tournament tree of `f64` times keyed by slot: the core's first queue, kept here as
+/// the comparison.
+#[derive(Clone, Debug)]
+struct TournamentTree {
+    leaves: usize,
+    times: Vec<f64>,
+    /// `winner[node]` for internal nodes `1..leaves`: the slot with the earliest time
+    /// below that node.
+    winner: Vec<u32>,
+}
+
+impl TournamentTree {
+    /// A tree with `slots` entries, every time infinite.
+    fn new(slots: usize) -> Self {
+        let leaves = slots.max(1).next_power_of_two();
+        let mut tree = Self {
+            leaves,
+            times: vec![f64::INFINITY; leaves],
+            winner: vec![0; leaves],
+        };
+        tree.rebuild();
+        tree
+    }
+
+    /// Recomputes every internal node.
+    fn rebuild(&mut self) {
+        for node in (1..self.leaves).rev() {
+            let (l, r) = (2 * node, 2 * node + 1);
+            let wl = self.leaf_or_winner(l);
+            let wr = self.leaf_or_winner(r);
+            self.winner[node] = if self.times[wr as usize] < self.times[wl as usize] {
+                wr
+            } else {
+                wl
+            };
+        }
+    }
+
+    #[inline(always)]
+    fn leaf_or_winner(&self, node: usize) -> u32 {
+        if node >= self.leaves {
+            (node - self.leaves) as u32
+        } else {
+            self.winner[node]
+        }
+    }
+
+    /// Sets the time of `slot` and restores the tree.
+    #[inline]
+    fn set(&mut self, slot: usize, time: f64) {
+        self.times[slot] = time;
+        let mut node = (slot + self.leaves) >> 1;
+        let mut child = slot + self.leaves;
+        // Walk up: the new winner at each node is the better of the two children.
+        while node >= 1 {
+            let sibling = child ^ 1;
+            let a = self.leaf_or_winner(child);
+            let b = self.leaf_or_winner(sibling);
+            let (l, r) = if child & 1 == 0 { (a, b) } else { (b, a) };
+            let w = if self.times[r as usize] < self.times[l as usize] {
+                r
+            } else {
+                l
+            };
+            self.winner[node] = w;
+            child = node;
+            node >>= 1;
+        }
+    }
+
+    /// The slot with the earliest time, and that time.
+    #[inline(always)]
+    fn min(&self) -> (usize, f64) {
+        let w = if self.leaves == 1 {
+            0
+        } else {
+            self.winner[1] as usize
+        };
+        (w, self.times[w])
+    }
+}
+
+/// Millions of hold operations per second for (tournament tree, the core's indexed heap)
+/// at `n`.
+pub fn hold_rates(n: usize, ops: usize) -> (f64, f64) {
+    let mut rng = SimRng::new(1);
+    let init: Vec<f64> = (0..n).map(|_| rng.uniform()).collect();
+    let draws: Vec<(f64, f64, usize)> = (0..ops)
+        .map(|_| (rng.uniform(), rng.uniform(), rng.below(n)))
+        .collect();
+
+    let mut tree = TournamentTree::new(n);
+    for (i, &t) in init.iter().enumerate() {
+        tree.set(i, t);
+    }
+    let clock = Instant::now();
+    let mut check = 0.0;
+    for &(a, b, j) in &draws {
+        let (i, t) = tree.min();
+        tree.set(i, t - (1.0 - a).ln());
+        tree.set(j, t - (1.0 - b).ln());
+        check += t;
+    }
+    let tree_rate = ops as f64 / clock.elapsed().as_secs_f64() / 1e6;
+
+    let mut heap = IndexedHeapCore::new(n);
+    for (i, &t) in init.iter().enumerate() {
+        heap.set(i, t);
+    }
+    let clock = Instant::now();
+    let mut check2 = 0.0;
+    for &(a, b, j) in &draws {
+        let (i, t) = heap.min();
+        heap.set(i, t - (1.0 - a).ln());
+        heap.set(j, t - (1.0 - b).ln());
+        check2 += t;
+    }
+    let heap_rate = ops as f64 / clock.elapsed().as_secs_f64() / 1e6;
+    // Both must have produced the same event sequence.
+    assert!(
+        (check - check2).abs() <= 1e-9 * check.abs(),
+        "queues disagree"
+    );
+    (tree_rate, heap_rate)
+}
