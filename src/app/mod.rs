@@ -1,28 +1,207 @@
 //! The egui app: a thin layer over [`crate::sim`].
+//!
+//! - [`session::Session`] holds the settings and the running simulations; every control
+//!   (sliders, keyboard, URL, the `window.grainbox` hook) changes them through it.
+//! - Each frame: shortcuts, stepping within the frame budget ([`budget`]), then the
+//!   readouts bar, the side panel ([`panel`]), the plots ([`plots`]) and the view
+//!   ([`view`]: disks in one mesh, maps as textures, convection overlay).
+//! - Settings persist with eframe's storage; on the web the URL's query string sets the
+//!   initial state and follows the controls ([`url`]).
+
+pub mod budget;
+pub mod disks;
+pub mod export;
+pub mod flow;
+#[cfg(target_arch = "wasm32")]
+pub mod hook;
+pub mod keys;
+pub mod maps;
+pub mod measure;
+pub mod panel;
+pub mod plots;
+pub mod readouts;
+pub mod session;
+pub mod state;
+pub mod transform;
+pub mod url;
+pub mod view;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
+pub mod world;
+
+#[cfg(test)]
+mod tests;
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use web_time::Instant;
+
+use session::Session;
+use state::Settings;
 
 /// The grainbox app shown in the browser and in the native window.
-#[derive(Default, serde::Deserialize, serde::Serialize)]
-#[serde(default)]
-pub struct GrainboxApp {}
+pub struct GrainboxApp {
+    session: Rc<RefCell<Session>>,
+    view: view::ViewCache,
+    ab_value: String,
+    shot: Option<export::PendingShot>,
+    follower: url::UrlFollower,
+    clock: Instant,
+}
+
+/// Whether the parameters can be laid out (used to check URL values).
+fn fits(p: &crate::sim::SimParams, seed: u64) -> Result<(), crate::sim::ParamError> {
+    crate::sim::Simulation::new(*p, seed).map(drop)
+}
 
 impl GrainboxApp {
-    /// Creates the app, restoring saved settings when there are any.
+    /// Creates the app, restoring saved settings when there are any; on the web the
+    /// URL's query string wins over them.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
-        if let Some(storage) = cc.storage {
-            return eframe::get_value(storage, eframe::APP_KEY).unwrap_or_default();
-        }
-        Self::default()
+        let saved: Settings = cc
+            .storage
+            .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
+            .unwrap_or_default();
+        #[cfg(target_arch = "wasm32")]
+        let query = web::query();
+        #[cfg(not(target_arch = "wasm32"))]
+        let query = std::env::var("GRAINBOX_QUERY").unwrap_or_default();
+        let app = Self::from_query(&query, saved);
+        #[cfg(target_arch = "wasm32")]
+        hook::install(app.session.clone(), cc.egui_ctx.clone());
+        app
     }
+
+    /// The app for `query` (see [`url::settings_from_query`]) over `saved` settings; bad
+    /// values are listed in the panel.
+    pub fn from_query(query: &str, saved: Settings) -> Self {
+        let outcome = url::settings_from_query(query, &saved, fits);
+        let mut session = Session::new(outcome.settings);
+        session.notices.extend(outcome.messages);
+        Self::with_session(session)
+    }
+
+    /// The app around `session`.
+    pub fn with_session(session: Session) -> Self {
+        let ab_value = session.settings.ab.value.clone();
+        Self {
+            session: Rc::new(RefCell::new(session)),
+            view: view::ViewCache::default(),
+            ab_value,
+            shot: None,
+            follower: url::UrlFollower::default(),
+            clock: Instant::now(),
+        }
+    }
+
+    /// The session (settings and simulations), for tests and embedding.
+    pub fn session(&self) -> std::cell::RefMut<'_, Session> {
+        self.session.borrow_mut()
+    }
+
+    /// Handles finished screenshots and the export buttons.
+    fn exports(
+        &mut self,
+        ctx: &egui::Context,
+        session: &mut Session,
+        actions: panel::PanelActions,
+    ) {
+        let scene = session.settings.scene.clone();
+        let t = session.a.sim.time();
+        if actions.export_png && self.shot.is_none() {
+            let name = export::file_name(&scene, t, "png");
+            self.shot = Some(export::PendingShot::request(ctx, self.view.rect, name));
+        }
+        if let Some(shot) = &self.shot {
+            if let Some((name, image)) = shot.take() {
+                self.shot = None;
+                report(session, export::save_png(&name, &image));
+            } else {
+                ctx.request_repaint();
+            }
+        }
+        if actions.export_csv {
+            let worlds: Vec<(&str, &world::World)> = std::iter::once(("A", &session.a))
+                .chain(session.b.as_ref().map(|b| ("B", b)))
+                .collect();
+            let csv = export::fields_csv(&worlds);
+            let name = export::file_name(&scene, t, "csv");
+            let result = export::save_text(&name, "text/csv", &csv);
+            report(session, result);
+        }
+    }
+}
+
+/// Shows the outcome of an export as a notice.
+fn report(session: &mut Session, result: Result<String, String>) {
+    session.notices.retain(|n| !n.starts_with("export: "));
+    session.notices.push(match result {
+        Ok(m) | Err(m) => format!("export: {m}"),
+    });
 }
 
 impl eframe::App for GrainboxApp {
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        eframe::set_value(storage, eframe::APP_KEY, self);
+        if let Ok(session) = self.session.try_borrow() {
+            eframe::set_value(storage, eframe::APP_KEY, &session.settings);
+        }
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        egui::CentralPanel::default().show(ui, |ui| {
-            ui.heading("grainbox");
-        });
+        let started = Instant::now();
+        let ctx = ui.ctx().clone();
+        let shared = self.session.clone();
+        let Ok(mut session) = shared.try_borrow_mut() else {
+            return;
+        };
+        keys::handle(&ctx, &mut session);
+        let clock = self.clock;
+        session.frame(&move || clock.elapsed().as_secs_f64());
+
+        egui::Panel::top("readouts").show(ui, |ui| readouts::show(ui, &session));
+        let actions = egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(310.0)
+            .show(ui, |ui| panel::show(ui, &mut session, &mut self.ab_value))
+            .inner;
+        if session.settings.fields.plots {
+            egui::Panel::bottom("plots")
+                .resizable(true)
+                .default_size(200.0)
+                .show(ui, |ui| plots::show(ui, &session));
+        }
+        egui::CentralPanel::default().show(ui, |ui| view::show(ui, &session, &mut self.view));
+
+        self.exports(&ctx, &mut session, actions);
+        let query = url::query_from_settings(&session.settings);
+        if let Some(q) = self
+            .follower
+            .update(&query, self.clock.elapsed().as_secs_f64())
+        {
+            #[cfg(target_arch = "wasm32")]
+            web::replace_query(&q);
+            #[cfg(not(target_arch = "wasm32"))]
+            let _ = q;
+        } else if self.follower_pending(&query) {
+            ctx.request_repaint_after(std::time::Duration::from_secs_f64(url::URL_WRITE_INTERVAL));
+        }
+        if session.settings.running {
+            ctx.request_repaint();
+        }
+        let ms = 1e3 * started.elapsed().as_secs_f64();
+        let r = &mut session.rates;
+        r.frame_cpu_ms = if r.frame_cpu_ms > 0.0 {
+            0.9 * r.frame_cpu_ms + 0.1 * ms
+        } else {
+            ms
+        };
+    }
+}
+
+impl GrainboxApp {
+    /// Whether the URL still has to catch up with `query`.
+    fn follower_pending(&self, query: &str) -> bool {
+        self.follower.written() != Some(query)
     }
 }

@@ -5,9 +5,11 @@
 
 mod bench;
 mod bench_queue;
+mod fields_out;
 mod run;
 mod samplers;
 mod scenes;
+mod sweep;
 
 use std::process::ExitCode;
 
@@ -26,12 +28,14 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Runs one simulation headless and writes summary.json and series.csv.
+    /// Runs one simulation headless: summary.json, series.csv, fields.json and maps.
     Run(run::RunArgs),
     /// Lists the built-in scenes and their parameters.
     Scenes,
     /// Measures speed (`core`).
     Bench(bench::BenchArgs),
+    /// Runs every member of a sweep scene (e.g. `v0-scan`) in parallel; writes sweep.csv.
+    Sweep(sweep::SweepArgs),
 }
 
 /// Runs the command line with `std::env::args()`.
@@ -51,6 +55,7 @@ pub fn main() -> ExitCode {
             Ok(())
         }
         Command::Bench(args) => bench::bench(&args),
+        Command::Sweep(args) => sweep::sweep(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -82,7 +87,7 @@ impl From<std::io::Error> for CliError {
 
 /// Parses `key=value` pairs onto the parameters of `scene`, in order.
 pub fn resolve_params(scene: &str, sets: &[String]) -> Result<crate::sim::SimParams, CliError> {
-    let mut params = crate::sim::scenes::find(scene)
+    let params = crate::sim::scenes::find(scene)
         .ok_or_else(|| {
             CliError::BadInput(format!(
                 "--scene {scene}: unknown scene; known scenes: {}",
@@ -90,6 +95,14 @@ pub fn resolve_params(scene: &str, sets: &[String]) -> Result<crate::sim::SimPar
             ))
         })?
         .params;
+    apply_sets(params, sets)
+}
+
+/// Parses `key=value` pairs onto `params`, in order, and validates the result.
+pub fn apply_sets(
+    mut params: crate::sim::SimParams,
+    sets: &[String],
+) -> Result<crate::sim::SimParams, CliError> {
     for set in sets {
         let Some((key, value)) = set.split_once('=') else {
             return Err(CliError::BadInput(format!(

@@ -1,5 +1,5 @@
-//! `grainbox run`: one headless simulation, written to `DIR/summary.json` and
-//! `DIR/series.csv`.
+//! `grainbox run`: one headless simulation, written to `DIR/summary.json`,
+//! `DIR/series.csv`, `DIR/fields.json` and the maps `DIR/{density,temperature,velocity}.png`.
 
 use std::io::Write as _;
 use std::path::PathBuf;
@@ -8,9 +8,12 @@ use std::time::Instant;
 use clap::Args;
 use serde_json::json;
 
+use super::fields_out::{Pair, convection_json, fields_json, write_pngs};
 use super::samplers::RunSampler;
-use super::{CliError, resolve_params};
+use super::{CliError, apply_sets, resolve_params};
 use crate::sim::Simulation;
+use crate::sim::analysis::convection;
+use crate::sim::fields::{DEFAULT_DT, FieldConfig, FieldSampler};
 
 /// Flags of `grainbox run`.
 #[derive(Args, Debug)]
@@ -19,9 +22,14 @@ pub struct RunArgs {
     /// Built-in scene to start from (see `grainbox scenes`).
     #[arg(long, default_value = "experiment")]
     pub scene: String,
-    /// Override a parameter, `key=value` (repeatable), e.g. `--set alpha_w=0.5`.
+    /// Override a parameter, `key=value` (repeatable), e.g. `--set alpha_w=0.5`;
+    /// `--set grid=W` sets the field cell size, mm (default 10).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
+    /// Run one member of a sweep scene (its label or 0-based index); the member's seed
+    /// is `--seed` + index, as in `grainbox sweep`.
+    #[arg(long, value_name = "LABEL_OR_INDEX")]
+    pub member: Option<String>,
     /// Seed of the run's random stream.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -40,6 +48,9 @@ pub struct RunArgs {
     /// Interval of the density-profile samples, simulated s.
     #[arg(long, default_value_t = 0.02)]
     pub sample_dt: f64,
+    /// Interval of the field snapshots, simulated s.
+    #[arg(long, default_value_t = DEFAULT_DT)]
+    pub fields_dt: f64,
     /// Output directory (created if missing).
     #[arg(long)]
     pub out: PathBuf,
@@ -55,9 +66,39 @@ fn positive(flag: &str, v: f64) -> Result<f64, CliError> {
     }
 }
 
+/// Takes the `grid=W` settings (field cell size, mm) out of `sets`: (cell, the rest).
+/// Errors unless W is a positive number.
+pub fn split_grid(sets: &[String]) -> Result<(Option<f64>, Vec<String>), CliError> {
+    let mut cell = None;
+    let mut rest = Vec::new();
+    for set in sets {
+        match set.split_once('=') {
+            Some((k, v)) if k.trim() == "grid" => {
+                let w: f64 = v.trim().parse().map_err(|_| {
+                    CliError::BadInput(format!("--set {set}: grid must be a positive number (mm)"))
+                })?;
+                cell = Some(positive("--set grid", w)?);
+            }
+            _ => rest.push(set.clone()),
+        }
+    }
+    Ok((cell, rest))
+}
+
 /// Runs `grainbox run`.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
-    let params = resolve_params(&args.scene, &args.sets)?;
+    let (grid, sets) = split_grid(&args.sets)?;
+    let (params, seed, member) = match &args.member {
+        None => (resolve_params(&args.scene, &sets)?, args.seed, None),
+        Some(m) => {
+            let (k, label, p) = super::sweep::member(&args.scene, m)?;
+            (
+                apply_sets(p, &sets)?,
+                args.seed.wrapping_add(k as u64),
+                Some(label),
+            )
+        }
+    };
     if let Some(t) = args.time {
         positive("--time", t)?;
     }
@@ -69,8 +110,8 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     }
     positive("--series-dt", args.series_dt)?;
     positive("--sample-dt", args.sample_dt)?;
-    let mut sim =
-        Simulation::new(params, args.seed).map_err(|e| CliError::BadInput(e.to_string()))?;
+    positive("--fields-dt", args.fields_dt)?;
+    let mut sim = Simulation::new(params, seed).map_err(|e| CliError::BadInput(e.to_string()))?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| CliError::Io(format!("cannot create {}: {e}", args.out.display())))?;
 
@@ -83,19 +124,35 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let energy_initial = sim.kinetic_energy() + sim.potential_energy();
     let bin = 5.0f64.min(params.ly / 20.0);
     let mut sampler = RunSampler::new(&sim, args.series_dt, args.sample_dt, bin);
+    let mut field_sampler = FieldSampler::new(
+        &sim,
+        FieldConfig {
+            cell: grid.unwrap_or(crate::sim::fields::DEFAULT_CELL),
+            dt: args.fields_dt,
+            ..FieldConfig::default()
+        },
+    );
     let t0 = sim.time();
 
     let clock = Instant::now();
-    match (args.time, args.events) {
-        (Some(t), _) => {
-            sim.run(t0 + t, u64::MAX, &mut sampler);
+    {
+        let mut both = Pair {
+            a: &mut sampler,
+            b: &mut field_sampler,
+        };
+        match (args.time, args.events) {
+            (Some(t), _) => {
+                sim.run(t0 + t, u64::MAX, &mut both);
+            }
+            (None, Some(n)) => {
+                sim.run(f64::INFINITY, n, &mut both);
+            }
+            (None, None) => unreachable!("clap requires --time or --events"),
         }
-        (None, Some(n)) => {
-            sim.run(f64::INFINITY, n, &mut sampler);
-        }
-        (None, None) => unreachable!("clap requires --time or --events"),
     }
     let wall = clock.elapsed().as_secs_f64();
+    let fields = field_sampler.fields();
+    let conv = convection(&fields, sim.geometry());
 
     let sim_time = sim.time() - t0;
     let c = *sim.counters();
@@ -111,7 +168,8 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let validation = sim.validate();
     let summary = json!({
         "scene": args.scene,
-        "seed": args.seed,
+        "member": member,
+        "seed": seed,
         "params": params.resolved_json(),
         "effects": sim.effects().active(),
         "warmup": args.warmup,
@@ -136,6 +194,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         "impulse_rate": { "base": rate(imp.base), "top": rate(imp.top) },
         "weight": n * sim.effects().gravity,
         "profile_y": { "bin": bin, "density": sampler.density(&sim), "samples": sampler.samples },
+        "convection": convection_json(&fields, &conv),
         "validation": {
             "max_overlap": validation.max_overlap,
             "escaped": validation.escaped,
@@ -159,6 +218,10 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         )?;
     }
     csv.flush()?;
+    let text = serde_json::to_string(&fields_json(&fields, &conv))
+        .map_err(|e| CliError::Io(e.to_string()))?;
+    std::fs::write(args.out.join("fields.json"), text + "\n")?;
+    write_pngs(&args.out, &fields, &conv, sim.geometry())?;
     eprintln!(
         "grainbox: {:.3} s simulated in {:.2} s wall ({} events, {:.2} M events/s); wrote {}",
         sim_time,

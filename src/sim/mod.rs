@@ -17,12 +17,15 @@
 //! against a partner that has since changed are discarded lazily by collision counters.
 //! Disks are only moved at their own events (local clocks).
 
+pub mod analysis;
 pub mod cells;
 mod changes;
+pub mod colormap;
 pub mod counters;
 pub mod disk;
 pub mod dynamics;
 pub mod effects;
+pub mod fields;
 pub mod geometry;
 pub mod observables;
 pub mod params;

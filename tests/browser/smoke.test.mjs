@@ -105,10 +105,96 @@ for (const run of RUNS) {
       assert.deepEqual(app.errors(), [], 'page errors or console errors');
     });
 
-    // More checks go here, e.g. once the app has its `window.grainbox.status()` hook:
-    //   const status = await app.status();
-    //   assert.ok(status.events > 0);
+    // The app's `window.grainbox` hook (src/app/hook.rs): status() and set().
+    test('window.grainbox.status() reports the running simulation', async (t) => {
+      if (!app) return t.skip('the app did not start');
+      const status = await waitForStatus(app, (s) => s.sim_time > 0 && s.events > 0 && s.fps > 0);
+      console.log(`# ${run.name}: status ${JSON.stringify(summary(status))}`);
+      for (const key of ['sim_time', 'events', 'n', 'params', 'fps', 'messages', 'query']) {
+        assert.ok(key in status, `status has ${key}`);
+      }
+      assert.equal(status.n, 1000, 'the default scene has 1000 disks');
+      assert.equal(status.params.alpha_w, 0.7, 'params are resolved: alpha_w');
+      assert.equal(typeof status.params.g_eff, 'number', 'params are resolved: g_eff');
+      assert.deepEqual(status.messages, [], 'no messages without a query string');
+    });
+
+    test('window.grainbox.set() changes a parameter as the slider does', async (t) => {
+      if (!app) return t.skip('the app did not start');
+      const set = (key, value) => app.page.evaluate(([k, v]) => window.grainbox.set(k, v), [key, value]);
+      const before = await app.status();
+      assert.equal(await set('alpha_w', 0.5), null, 'a good value: null');
+      let status = await app.status();
+      assert.equal(status.params.alpha_w, 0.5);
+      assert.ok(status.sim_time >= before.sim_time, 'changed live, not restarted');
+      assert.match(await set('alpha_w', 7), /alpha_w/, 'out of range: an error naming the key');
+      assert.match(await set('n', 'banana'), /banana/, 'not a number: an error');
+      assert.match(await set('n', '900000'), /fit/, 'too many disks for the box: an error');
+      status = await app.status();
+      assert.equal(status.params.alpha_w, 0.5, 'a refused value changes nothing');
+      assert.equal(status.n, 1000, 'a refused value changes nothing');
+      // The URL follows the controls (history.replaceState, at most every 0.3 s).
+      await app.page.waitForFunction(() => location.search.includes('alpha_w=0.5'), null, {
+        timeout: 10_000,
+      });
+      assert.deepEqual(app.errors(), [], 'page errors or console errors');
+    });
+
+    test('URL parameters set the initial state', async (t) => {
+      if (run.name !== RUNS[0].name) return t.skip(`backend-independent: checked on ${RUNS[0].name}`);
+      const fresh = await openApp(browser, `${server.url}?scene=experiment&n=500&alpha_w=0.5&tilt=0.08`);
+      try {
+        const status = await waitForStatus(fresh, (s) => s.sim_time > 0);
+        assert.equal(status.scene, 'experiment');
+        assert.equal(status.n, 500);
+        assert.equal(status.params.alpha_w, 0.5);
+        assert.equal(status.params.tilt, 0.08);
+        assert.deepEqual(status.messages, []);
+        assert.deepEqual(fresh.errors(), []);
+      } finally {
+        await fresh.page.close();
+      }
+    });
+
+    test('bad URL values show a message, are ignored, and crash nothing', async (t) => {
+      if (run.name !== RUNS[0].name) return t.skip(`backend-independent: checked on ${RUNS[0].name}`);
+      const fresh = await openApp(browser, `${server.url}?n=banana&alpha_w=7&tilt=0.08`);
+      try {
+        const status = await waitForStatus(fresh, (s) => s.sim_time > 0);
+        const messages = status.messages.join('\n');
+        console.log(`# ${run.name}: messages for a bad URL: ${JSON.stringify(status.messages)}`);
+        assert.match(messages, /n=banana/);
+        assert.match(messages, /alpha_w=7/);
+        assert.equal(status.n, 1000, 'n=banana ignored');
+        assert.equal(status.params.alpha_w, 0.7, 'alpha_w=7 ignored');
+        assert.equal(status.params.tilt, 0.08, 'the good value still applies');
+        await fresh.page.waitForTimeout(1000); // keeps running
+        assert.ok((await fresh.status()).sim_time > status.sim_time, 'still running');
+        assert.deepEqual(fresh.errors(), []);
+      } finally {
+        await fresh.page.close();
+      }
+    });
   });
+}
+
+/** Polls `window.grainbox.status()` until `accept(status)` holds; throws with the last
+ *  status after `timeout` ms. */
+async function waitForStatus(app, accept, timeout = 30_000) {
+  const end = Date.now() + timeout;
+  let status = null;
+  while (Date.now() < end) {
+    status = await app.status();
+    if (status && accept(status)) return status;
+    await app.page.waitForTimeout(200);
+  }
+  throw new Error(`window.grainbox.status() never matched; last: ${JSON.stringify(status)}`);
+}
+
+/** The status without its bulky parts, for the log. */
+function summary(status) {
+  const { params, counters, fields, ...rest } = status;
+  return rest;
 }
 
 describe('grainbox without WebGPU or WebGL', () => {

@@ -1,0 +1,209 @@
+//! Density and temperature maps as egui textures (one [`ColorImage`] pixel per field
+//! cell, updated with `TextureHandle::set` when a new snapshot arrives), and their colour
+//! bars.
+
+use egui::epaint::{Mesh, Vertex, WHITE_UV};
+use egui::{Align2, Color32, ColorImage, FontId, Painter, Rect, TextureHandle, TextureOptions};
+
+use super::measure::Snapshot;
+use super::transform::BoxTransform;
+use crate::sim::colormap;
+use crate::sim::fields::Fields;
+
+/// Which field a map shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MapKind {
+    /// Packing fraction ν, black → yellow.
+    Density,
+    /// Temperature T/v0², black → red.
+    Temperature,
+}
+
+impl MapKind {
+    /// Label of the colour bar, with its unit.
+    pub fn label(self) -> &'static str {
+        match self {
+            MapKind::Density => "ν",
+            MapKind::Temperature => "T/v0²",
+        }
+    }
+
+    /// The mapped value of cell `k` (NaN without data).
+    pub fn value(self, f: &Fields, k: usize) -> f64 {
+        match self {
+            MapKind::Density => f.nu[k],
+            MapKind::Temperature => {
+                if f.v0_sq > 0.0 {
+                    f.temperature[k] / f.v0_sq
+                } else {
+                    f64::NAN
+                }
+            }
+        }
+    }
+
+    /// The colour range over the valid cells: ν from its lowest to its highest value
+    /// (as in the paper), T/v0² from 0 to its highest.
+    pub fn range(self, f: &Fields) -> (f64, f64) {
+        match self {
+            MapKind::Density => f.nu_range(),
+            MapKind::Temperature => (0.0, f.t_max() / f.v0_sq.max(1e-300)),
+        }
+    }
+
+    /// Colour of `v` on the scale `lo..hi` (grey for NaN: no data).
+    pub fn colour(self, v: f64, lo: f64, hi: f64) -> Color32 {
+        let [r, g, b] = match self {
+            MapKind::Density => colormap::density(v, lo, hi),
+            MapKind::Temperature => colormap::temperature(v, hi),
+        };
+        Color32::from_rgb(r, g, b)
+    }
+}
+
+/// The map of `kind` as an image: row 0 at the top (the highest cells), cells outside the
+/// box transparent, cells without data grey.
+pub fn map_image(f: &Fields, kind: MapKind) -> ColorImage {
+    let (lo, hi) = kind.range(f);
+    let mut pixels = Vec::with_capacity(f.nx * f.ny);
+    for row in 0..f.ny {
+        let iy = f.ny - 1 - row;
+        for ix in 0..f.nx {
+            let k = iy * f.nx + ix;
+            pixels.push(if f.open_area[k] > 0.0 {
+                kind.colour(kind.value(f, k), lo, hi)
+            } else {
+                Color32::TRANSPARENT
+            });
+        }
+    }
+    ColorImage::new([f.nx.max(1), f.ny.max(1)], pixels)
+}
+
+/// The screen rectangle the field grid covers.
+pub fn grid_rect(f: &Fields, t: &BoxTransform) -> Rect {
+    let half = 0.5 * f.cell;
+    let x0 = f.x.first().copied().unwrap_or(0.0) - half;
+    let x1 = f.x.last().copied().unwrap_or(0.0) + half;
+    let y0 = f.y.first().copied().unwrap_or(0.0) - half;
+    let y1 = f.y.last().copied().unwrap_or(0.0) + half;
+    t.rect(x0, x1, y0, y1)
+}
+
+/// One map texture that follows a world's snapshots.
+#[derive(Default)]
+pub struct MapTexture {
+    handle: Option<TextureHandle>,
+    version: Option<u64>,
+}
+
+impl MapTexture {
+    /// The texture of `kind` for `snap`, uploaded again only when `snap` is new.
+    pub fn update(
+        &mut self,
+        ctx: &egui::Context,
+        name: &str,
+        snap: &Snapshot,
+        kind: MapKind,
+    ) -> &TextureHandle {
+        let options = TextureOptions::NEAREST;
+        if self.version != Some(snap.version) {
+            let image = map_image(&snap.fields, kind);
+            match &mut self.handle {
+                Some(h) => h.set(image, options),
+                None => self.handle = Some(ctx.load_texture(name, image, options)),
+            }
+            self.version = Some(snap.version);
+        }
+        self.handle
+            .get_or_insert_with(|| ctx.load_texture(name, map_image(&snap.fields, kind), options))
+    }
+}
+
+/// Paints the texture over the field grid.
+pub fn draw_map(painter: &Painter, tex: &TextureHandle, f: &Fields, t: &BoxTransform) {
+    let mut mesh = Mesh::with_texture(tex.id());
+    mesh.add_rect_with_uv(
+        grid_rect(f, t),
+        Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+        Color32::WHITE,
+    );
+    painter.add(mesh);
+}
+
+/// A vertical colour bar in `rect` from `lo` (bottom) to `hi` (top), with its label.
+pub fn colour_bar(painter: &Painter, rect: Rect, kind: MapKind, (lo, hi): (f64, f64)) {
+    let bar = Rect::from_min_max(
+        rect.min + egui::vec2(0.0, 16.0),
+        rect.max - egui::vec2(0.0, 16.0),
+    );
+    let bar = Rect::from_min_size(bar.min, egui::vec2(bar.width().min(12.0), bar.height()));
+    let steps = 32;
+    let mut mesh = Mesh::default();
+    for i in 0..=steps {
+        let u = i as f32 / steps as f32;
+        let y = bar.bottom() - u * bar.height();
+        let c = kind.colour(lo + f64::from(u) * (hi - lo), lo, hi);
+        let base = mesh.vertices.len() as u32;
+        for x in [bar.left(), bar.right()] {
+            mesh.vertices.push(Vertex {
+                pos: egui::pos2(x, y),
+                uv: WHITE_UV,
+                color: c,
+            });
+        }
+        if i > 0 {
+            mesh.indices
+                .extend_from_slice(&[base - 2, base - 1, base, base - 1, base + 1, base]);
+        }
+    }
+    painter.add(mesh);
+    let text = Color32::from_gray(220);
+    let font = FontId::proportional(11.0);
+    painter.text(
+        egui::pos2(bar.left(), rect.top()),
+        Align2::LEFT_TOP,
+        kind.label(),
+        font.clone(),
+        text,
+    );
+    painter.text(
+        egui::pos2(bar.right() + 2.0, bar.top()),
+        Align2::LEFT_CENTER,
+        format_value(hi),
+        font.clone(),
+        text,
+    );
+    painter.text(
+        egui::pos2(bar.right() + 2.0, bar.bottom()),
+        Align2::LEFT_CENTER,
+        format_value(lo),
+        font,
+        text,
+    );
+}
+
+/// A short number for a colour bar (3 significant digits).
+pub fn format_value(v: f64) -> String {
+    if v == 0.0 {
+        "0".to_owned()
+    } else if (1e-3..1e4).contains(&v.abs()) {
+        let digits = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+        format!("{v:.digits$}")
+    } else {
+        format!("{v:.2e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn formats_bar_values_shortly() {
+        assert_eq!(format_value(0.0812), "0.0812");
+        assert_eq!(format_value(0.5), "0.500");
+        assert_eq!(format_value(12.34), "12.3");
+        assert_eq!(format_value(2.5e-5), "2.50e-5");
+    }
+}

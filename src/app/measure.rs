@@ -1,0 +1,206 @@
+//! [`Measure`]: the field sampler of one simulation, and the maps and convection analysis
+//! taken from it every [`REFRESH_SECONDS`] of wall time (not every frame: the UI keeps
+//! its 60 fps).
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use web_time::{Duration, Instant};
+
+use super::state::FieldSettings;
+use crate::sim::Simulation;
+use crate::sim::analysis::{Convection, convection};
+use crate::sim::fields::{Averaging, DEFAULT_DT, FieldConfig, FieldSampler, FieldSet, Fields};
+
+/// Wall time between two recomputations of the maps and the analysis, s (at least; see
+/// [`MAX_REFRESH_SHARE`]).
+pub const REFRESH_SECONDS: f64 = 0.25;
+/// Largest share of wall time the recomputations may take: when one takes longer than
+/// this share of [`REFRESH_SECONDS`] (big grids, slow machines), they are spaced out.
+pub const MAX_REFRESH_SHARE: f64 = 0.1;
+/// Simulated time between two field samples, s.
+pub const SAMPLE_DT: f64 = DEFAULT_DT;
+/// Most points kept in the intensity history (older ones are thinned out).
+pub const HISTORY_POINTS: usize = 2000;
+
+/// The next snapshot's version: unique across measures, so a texture never mistakes a
+/// new simulation's first snapshot for one it has shown.
+static NEXT_VERSION: AtomicU64 = AtomicU64::new(1);
+
+/// Maps and analysis at one moment.
+pub struct Snapshot {
+    /// The coarse-grained fields.
+    pub fields: Fields,
+    /// The convection analysis of `fields`.
+    pub convection: Convection,
+    /// Simulated time when taken, s.
+    pub sim_time: f64,
+    /// Unique to this snapshot among all simulations (textures update when it changes).
+    pub version: u64,
+}
+
+impl Snapshot {
+    /// The readouts as JSON (for `window.grainbox.status()`).
+    pub fn summary_json(&self) -> serde_json::Value {
+        let c = &self.convection;
+        serde_json::json!({
+            "sim_time": self.sim_time,
+            "span": self.fields.span,
+            "relative_error": self.fields.relative_error(),
+            "nx": self.fields.nx,
+            "ny": self.fields.ny,
+            "cells": c.cells,
+            "side_flow": c.side_flow.as_str(),
+            "cell_width": finite(c.cell_width),
+            "intensity": finite(c.intensity),
+            "intensity_err": finite(c.intensity_err),
+            "symmetry": finite(c.symmetry),
+            "roll_centres": c.roll_centres,
+        })
+    }
+}
+
+/// `v` as JSON, `null` when not finite (JSON has no NaN).
+fn finite(v: f64) -> serde_json::Value {
+    if v.is_finite() {
+        serde_json::json!(v)
+    } else {
+        serde_json::Value::Null
+    }
+}
+
+/// The field sampler of one simulation and what it has shown so far.
+pub struct Measure {
+    sampler: FieldSampler,
+    generation: u64,
+    settings: FieldSettings,
+    snapshot: Option<Snapshot>,
+    last_refresh: Option<Instant>,
+    /// Wall time the last recomputation took, s.
+    cost: f64,
+    /// Fields taken last call, waiting for their analysis (and what they cost, s).
+    pending: Option<(Fields, f64)>,
+    version: u64,
+    /// Convection intensity over simulated time: (t s, intensity).
+    pub history: Vec<[f64; 2]>,
+}
+
+fn config(s: &FieldSettings) -> FieldConfig {
+    FieldConfig {
+        cell: s.cell.clamp(1.0, 200.0),
+        dt: SAMPLE_DT,
+        averaging: if s.window > 0.0 {
+            Averaging::Window { seconds: s.window }
+        } else {
+            Averaging::Cumulative
+        },
+        want: FieldSet {
+            density: true,
+            velocity: true,
+            temperature: true,
+        },
+    }
+}
+
+impl Measure {
+    /// Starts measuring `sim` now.
+    pub fn new(sim: &Simulation, settings: &FieldSettings) -> Self {
+        Self {
+            sampler: FieldSampler::new(sim, config(settings)),
+            generation: sim.generation(),
+            settings: *settings,
+            snapshot: None,
+            last_refresh: None,
+            cost: 0.0,
+            pending: None,
+            version: 0,
+            history: Vec::new(),
+        }
+    }
+
+    /// The sampler, for [`Simulation::run`].
+    pub fn sampler_mut(&mut self) -> &mut FieldSampler {
+        &mut self.sampler
+    }
+
+    /// The latest maps and analysis, if any samples were taken.
+    pub fn snapshot(&self) -> Option<&Snapshot> {
+        self.snapshot.as_ref()
+    }
+
+    /// Starts the averages again (new grid if the box or the settings changed).
+    pub fn reconfigure(&mut self, sim: &Simulation, settings: &FieldSettings) {
+        self.sampler = FieldSampler::new(sim, config(settings));
+        self.generation = sim.generation();
+        self.settings = *settings;
+        self.snapshot = None;
+        self.pending = None;
+        self.last_refresh = None;
+    }
+
+    /// Recomputes the maps and the analysis when [`REFRESH_SECONDS`] have passed (or
+    /// `force`), spread over two calls (fields, then their analysis) so that no single
+    /// frame pays for both. A parameter change of `sim` or new field settings restart the
+    /// averages (the intensity history goes on, with a gap).
+    pub fn refresh(&mut self, sim: &Simulation, settings: &FieldSettings, force: bool) {
+        if sim.generation() != self.generation || *settings != self.settings {
+            self.reconfigure(sim, settings);
+            self.history.push([sim.time(), f64::NAN]);
+        }
+        if let Some((fields, fields_cost)) = self.pending.take() {
+            let started = Instant::now();
+            self.analyse(sim, fields);
+            self.cost = fields_cost + started.elapsed().as_secs_f64();
+            if !force {
+                return;
+            }
+        }
+        let interval = REFRESH_SECONDS.max(self.cost / MAX_REFRESH_SHARE);
+        let due = self
+            .last_refresh
+            .is_none_or(|t| t.elapsed() >= Duration::from_secs_f64(interval));
+        if !(due || force) {
+            return;
+        }
+        let started = Instant::now();
+        self.last_refresh = Some(started);
+        let fields = self.sampler.fields();
+        if fields.span <= 0.0 {
+            return;
+        }
+        let cost = started.elapsed().as_secs_f64();
+        if force {
+            self.analyse(sim, fields);
+            self.cost = started.elapsed().as_secs_f64();
+        } else {
+            self.pending = Some((fields, cost));
+        }
+    }
+
+    /// Wall time the last recomputation took (fields and analysis), s.
+    pub fn cost(&self) -> f64 {
+        self.cost
+    }
+
+    /// Analyses `fields` and makes them the current snapshot.
+    fn analyse(&mut self, sim: &Simulation, fields: Fields) {
+        let convection = convection(&fields, sim.geometry());
+        self.version = NEXT_VERSION.fetch_add(1, Ordering::Relaxed);
+        if convection.intensity.is_finite() {
+            self.history.push([sim.time(), convection.intensity]);
+            if self.history.len() > HISTORY_POINTS {
+                // Keep every other point: the history stays bounded, its span whole.
+                let mut k = 0;
+                self.history.retain(|_| {
+                    k += 1;
+                    k % 2 == 0
+                });
+            }
+        }
+        self.snapshot = Some(Snapshot {
+            fields,
+            convection,
+            sim_time: sim.time(),
+            version: self.version,
+        });
+    }
+}

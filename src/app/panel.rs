@@ -1,0 +1,365 @@
+//! The side panel: scene, run controls, live parameter sliders (every change goes to the
+//! running simulation through [`Session::set`]), view and field settings, export.
+
+use egui::{Color32, ComboBox, RichText, Slider, Ui};
+
+use super::session::Session;
+use super::state::Layout;
+use crate::sim::params::PARAM_KEYS;
+use crate::sim::scenes;
+
+/// What the panel asks the app to do after this frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PanelActions {
+    /// Save a PNG of the view.
+    pub export_png: bool,
+    /// Save the fields as CSV.
+    pub export_csv: bool,
+}
+
+/// Colour of error messages.
+pub const ERROR_COLOUR: Color32 = Color32::from_rgb(255, 110, 100);
+
+/// The whole panel.
+pub fn show(ui: &mut Ui, session: &mut Session, ab_value: &mut String) -> PanelActions {
+    let mut actions = PanelActions::default();
+    egui::ScrollArea::vertical().show(ui, |ui| {
+        scene(ui, session);
+        ui.separator();
+        run(ui, session);
+        ui.separator();
+        notices(ui, session);
+        parameters(ui, session);
+        ui.separator();
+        view(ui, session, ab_value);
+        ui.separator();
+        fields(ui, session);
+        ui.separator();
+        ui.horizontal(|ui| {
+            ui.label("Export:");
+            actions.export_png = ui
+                .button("PNG")
+                .on_hover_text("save a picture of the view")
+                .clicked();
+            actions.export_csv = ui
+                .button("CSV")
+                .on_hover_text("save the fields (ν, u, T and errors per cell)")
+                .clicked();
+        });
+    });
+    actions
+}
+
+fn scene(ui: &mut Ui, session: &mut Session) {
+    let heading = ui.heading("Scene");
+    let all = scenes::all();
+    let mut chosen = session.settings.scene.clone();
+    ComboBox::from_id_salt("scene")
+        .selected_text(&chosen)
+        .width(ui.available_width() - 8.0)
+        .show_ui(ui, |ui| {
+            for s in &all {
+                ui.selectable_value(&mut chosen, s.name.to_owned(), s.name)
+                    .on_hover_text(s.description);
+            }
+        })
+        .response
+        .labelled_by(heading.id);
+    if chosen != session.settings.scene {
+        session.select_scene(&chosen);
+    }
+    if let Some(s) = all.iter().find(|s| s.name == session.settings.scene) {
+        ui.label(RichText::new(s.description).small());
+    }
+    if ui
+        .button("Reset to scene")
+        .on_hover_text("put back this scene's parameters and start again")
+        .clicked()
+    {
+        session.reset_to_scene();
+    }
+}
+
+fn run(ui: &mut Ui, session: &mut Session) {
+    ui.horizontal(|ui| {
+        let running = session.settings.running;
+        if ui
+            .button(if running { "Pause" } else { "Play" })
+            .on_hover_text("space")
+            .clicked()
+        {
+            session.settings.running = !running;
+        }
+        if ui.button("Step").on_hover_text("s").clicked() {
+            session.settings.running = false;
+            session.step_once();
+        }
+        if ui
+            .button("Reset")
+            .on_hover_text("r: start again from t = 0 with these parameters")
+            .clicked()
+        {
+            session.restart();
+        }
+    });
+    let speed = &mut session.settings.speed;
+    ui.checkbox(&mut speed.max, "as fast as possible")
+        .on_hover_text("use the whole frame budget, whatever the simulated time");
+    ui.add_enabled(
+        !speed.max,
+        Slider::new(&mut speed.factor, 0.01..=100.0)
+            .logarithmic(true)
+            .text("× real time"),
+    );
+    ui.add(
+        Slider::new(&mut speed.budget_ms, 1.0..=30.0)
+            .text("ms/frame budget")
+            .integer(),
+    );
+    ui.horizontal(|ui| {
+        let mut seed = session.settings.seed;
+        let label = ui.label("seed");
+        let r = ui
+            .add(egui::DragValue::new(&mut seed))
+            .labelled_by(label.id);
+        if r.changed() && seed != session.settings.seed {
+            session.set_seed(seed);
+        }
+        if ui
+            .button("new")
+            .on_hover_text("another random start")
+            .clicked()
+        {
+            let next = session
+                .settings
+                .seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407)
+                >> 40;
+            session.set_seed(next);
+        }
+    });
+}
+
+fn notices(ui: &mut Ui, session: &mut Session) {
+    if let Some(e) = &session.error {
+        ui.colored_label(ERROR_COLOUR, format!("! {e}"));
+    }
+    let mut dismiss = None;
+    for (i, n) in session.notices.iter().enumerate() {
+        ui.horizontal_wrapped(|ui| {
+            ui.colored_label(ERROR_COLOUR, format!("! {n}"));
+            if ui.small_button("x").on_hover_text("dismiss").clicked() {
+                dismiss = Some(i);
+            }
+        });
+    }
+    if let Some(i) = dismiss {
+        session.notices.remove(i);
+    }
+}
+
+/// The value of a numeric key.
+fn value(session: &Session, key: &str) -> f64 {
+    session
+        .settings
+        .params
+        .get(key)
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0.0)
+}
+
+/// A live slider for `key`; returns whether it changed the simulation.
+fn slider(
+    ui: &mut Ui,
+    session: &mut Session,
+    key: &str,
+    range: std::ops::RangeInclusive<f64>,
+    text: &str,
+    log: bool,
+) -> bool {
+    let mut v = value(session, key);
+    let integer = key == "n";
+    let mut s = Slider::new(&mut v, range).text(text).logarithmic(log);
+    if integer {
+        s = s.integer();
+    }
+    let r = ui.add(s);
+    if r.changed() {
+        let text = if integer {
+            format!("{}", v.round().max(0.0) as u64)
+        } else {
+            format!("{v}")
+        };
+        return session.set(key, &text).is_ok();
+    }
+    false
+}
+
+fn parameters(ui: &mut Ui, session: &mut Session) {
+    ui.heading("Parameters");
+    let p = session.settings.params;
+    slider(ui, session, "tilt", 0.0..=0.3, "tilt θ (rad)", false);
+    let g_note = if p.g_eff.is_some() {
+        " (g_eff set directly)"
+    } else {
+        ""
+    };
+    ui.label(
+        RichText::new(format!(
+            "θ = {:.2}° · g_eff = {:.0} mm/s²{g_note}",
+            p.tilt.to_degrees(),
+            p.gravity()
+        ))
+        .small(),
+    );
+    slider(ui, session, "freq", 1.0..=100.0, "frequency f (Hz)", false);
+    ui.label(
+        RichText::new(format!(
+            "v0 = {:.0} mm/s · Γ = A(2πf)²/g_eff = {:.1}",
+            p.v0(),
+            p.gamma()
+        ))
+        .small(),
+    );
+    slider(ui, session, "n", 1.0..=10_000.0, "disks N", true);
+    ui.label(RichText::new(format!("{:.2} layers at rest", p.layers())).small());
+    slider(
+        ui,
+        session,
+        "alpha_w",
+        0.0..=1.0,
+        "wall restitution α_w",
+        false,
+    );
+
+    egui::CollapsingHeader::new("More parameters")
+        .default_open(false)
+        .show(ui, |ui| {
+            slider(
+                ui,
+                session,
+                "alpha",
+                0.0..=1.0,
+                "grain restitution α",
+                false,
+            );
+            slider(ui, session, "amp", 0.0..=10.0, "amplitude A (mm)", false);
+            slider(ui, session, "lx", 10.0..=2000.0, "box width lx (mm)", true);
+            slider(ui, session, "ly", 10.0..=2000.0, "box height ly (mm)", true);
+            slider(
+                ui,
+                session,
+                "wall_angle",
+                -20.0..=20.0,
+                "wall angle φ (°)",
+                false,
+            );
+            choice(ui, session, "base", &["thermal", "piston", "elastic"]);
+            if session.settings.params.base == crate::sim::BaseModel::Piston {
+                slider(
+                    ui,
+                    session,
+                    "alpha_b",
+                    0.0..=1.0,
+                    "piston restitution α_b",
+                    false,
+                );
+            }
+            choice(ui, session, "top", &["wall", "open"]);
+        });
+}
+
+fn choice(ui: &mut Ui, session: &mut Session, key: &str, options: &[&str]) {
+    let now = session.settings.params.get(key).unwrap_or_default();
+    ui.horizontal(|ui| {
+        ui.label(key);
+        for &o in options {
+            if ui.selectable_label(now == o, o).clicked() && now != o {
+                session.set(key, o).ok();
+            }
+        }
+    });
+}
+
+fn view(ui: &mut Ui, session: &mut Session, ab_value: &mut String) {
+    ui.heading("View");
+    let s = &mut session.settings;
+    ui.horizontal_wrapped(|ui| {
+        ui.checkbox(&mut s.overlays.disks, "disks");
+        ui.checkbox(&mut s.overlays.cells, "convection")
+            .on_hover_text("mean velocity arrows, stream-function contours, roll centres");
+        ui.checkbox(&mut s.overlays.density, "density ν");
+        ui.checkbox(&mut s.overlays.temperature, "temperature T");
+    });
+    ui.checkbox(&mut s.colour_by_speed, "colour disks by speed");
+    ui.horizontal(|ui| {
+        ui.selectable_value(&mut s.layout, Layout::Single, "one box");
+        ui.selectable_value(&mut s.layout, Layout::Three, "velocity | T | ν");
+    });
+    let mut on = s.ab.on;
+    let mut key = s.ab.key.clone();
+    let mut value = s.ab.value.clone();
+    ui.checkbox(&mut on, "A/B comparison")
+        .on_hover_text("run a second simulation B with one parameter changed, side by side");
+    ui.horizontal(|ui| {
+        let label = ui.label("B has");
+        ComboBox::from_id_salt("ab-key")
+            .selected_text(&key)
+            .width(80.0)
+            .show_ui(ui, |ui| {
+                for k in PARAM_KEYS {
+                    ui.selectable_value(&mut key, (*k).to_owned(), *k);
+                }
+            })
+            .response
+            .labelled_by(label.id);
+        let label = ui.label("=");
+        let r = ui
+            .add(egui::TextEdit::singleline(ab_value).desired_width(60.0))
+            .labelled_by(label.id)
+            .on_hover_text("B's value; Enter to apply");
+        if r.lost_focus() {
+            value = ab_value.trim().to_owned();
+        } else if !r.has_focus() {
+            ab_value.clone_from(&value);
+        }
+    });
+    if on != s.ab.on || key != s.ab.key || value != s.ab.value {
+        session.set_ab(on, &key, &value).ok();
+    }
+}
+
+fn fields(ui: &mut Ui, session: &mut Session) {
+    ui.heading("Fields");
+    let f = &mut session.settings.fields;
+    ui.add(Slider::new(&mut f.cell, 2.0..=50.0).text("map cell (mm)"));
+    let mut window = f.window > 0.0;
+    ui.horizontal(|ui| {
+        ui.selectable_value(&mut window, false, "cumulative");
+        ui.selectable_value(&mut window, true, "window");
+    });
+    if window && f.window <= 0.0 {
+        f.window = 10.0;
+    } else if !window {
+        f.window = 0.0;
+    }
+    if window {
+        ui.add(
+            Slider::new(&mut f.window, 0.5..=200.0)
+                .logarithmic(true)
+                .text("window (s)"),
+        );
+    }
+    ui.checkbox(&mut f.plots, "plots");
+    if f.plots {
+        ui.add(Slider::new(&mut f.cut, 0.0..=1.0).text("cut height (× ly)"));
+    }
+    if ui
+        .button("Restart averages")
+        .on_hover_text("forget the samples so far (e.g. after the warm-up)")
+        .clicked()
+    {
+        session.restart_averages();
+    }
+}

@@ -1,0 +1,480 @@
+//! [`Session`]: the app's state without any UI: the settings, the running simulations,
+//! messages and rates. Every control (slider, keyboard, URL, JS hook) goes through it, so
+//! it is tested without a window.
+
+use super::budget::{FrameReport, Stepper};
+use super::state::{Settings, scene_params};
+use super::world::World;
+use crate::sim::{ParamError, SimParams};
+
+/// Simulated time one "step" advances at speed factor 1, s (one frame at 60 fps).
+pub const STEP_SECONDS: f64 = 1.0 / 60.0;
+/// Longest wall interval one frame may make up for in real-time mode, s: enough for a
+/// slow (4 fps) software-rendered page, while a hidden tab does not come back to one huge
+/// jump.
+pub const MAX_FRAME_GAP: f64 = 0.25;
+/// How often the rates are recomputed, wall s.
+const RATE_WINDOW: f64 = 0.5;
+
+/// Rates measured over the last [`RATE_WINDOW`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Rates {
+    /// Frames per wall second.
+    pub fps: f64,
+    /// Events per wall second (all simulations).
+    pub events_per_s: f64,
+    /// Simulated seconds per wall second (A).
+    pub sim_per_wall: f64,
+    /// Whether A fell short of its real-time target in the window.
+    pub behind: bool,
+    /// Wall time the simulation stepping took per frame, ms.
+    pub step_ms: f64,
+    /// Wall time a whole frame of the app took (stepping, meshes, UI), ms; set by the app.
+    pub frame_cpu_ms: f64,
+}
+
+/// Accumulates one window of rate measurements.
+#[derive(Clone, Copy, Debug, Default)]
+struct RateWindow {
+    start: Option<f64>,
+    frames: u32,
+    events: u64,
+    sim_start: f64,
+    step_wall: f64,
+    behind: bool,
+}
+
+/// The app's state without any UI.
+pub struct Session {
+    /// What the user chose (saved, and written to the URL).
+    pub settings: Settings,
+    /// The main simulation.
+    pub a: World,
+    /// The comparison simulation of A/B mode.
+    pub b: Option<World>,
+    /// Messages for the user (bad URL values, refused changes of B); shown until dismissed.
+    pub notices: Vec<String>,
+    /// The last refused control change, shown next to the controls.
+    pub error: Option<ParamError>,
+    /// Measured rates.
+    pub rates: Rates,
+    stepper: Stepper,
+    last_frame: Option<f64>,
+    window: RateWindow,
+}
+
+impl Session {
+    /// Starts the simulations of `settings`. Parameters that cannot run (an old saved
+    /// state, say) fall back to their scene's, with a notice.
+    pub fn new(mut settings: Settings) -> Self {
+        let mut notices = Vec::new();
+        let a = match World::new(settings.params, settings.seed, &settings.fields) {
+            Ok(a) => a,
+            Err(e) => {
+                notices.push(format!(
+                    "the saved parameters cannot run ({e}): scene restored"
+                ));
+                settings.params = scene_params(&settings.scene).unwrap_or_default();
+                World::new(settings.params, settings.seed, &settings.fields)
+                    .or_else(|_| {
+                        settings.params = SimParams::default();
+                        World::new(settings.params, settings.seed, &settings.fields)
+                    })
+                    .unwrap_or_else(|e| unreachable_world(&e))
+            }
+        };
+        let mut s = Self {
+            settings,
+            a,
+            b: None,
+            notices,
+            error: None,
+            rates: Rates::default(),
+            stepper: Stepper::default(),
+            last_frame: None,
+            window: RateWindow::default(),
+        };
+        s.sync_b();
+        s
+    }
+
+    /// Changes one parameter of the running simulation, as a slider does (no restart).
+    /// On error nothing changes and the error is kept in [`Session::error`].
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), ParamError> {
+        let mut next = self.settings.params;
+        let result = next
+            .set(key, value)
+            .and_then(|()| next.validate())
+            .and_then(|()| {
+                if next == self.settings.params {
+                    Ok(())
+                } else {
+                    self.a.sim.set_params(next)
+                }
+            });
+        match result {
+            Ok(()) => {
+                self.settings.params = next;
+                self.error = None;
+                self.sync_b();
+                Ok(())
+            }
+            Err(e) => {
+                self.error = Some(e.clone());
+                Err(e)
+            }
+        }
+    }
+
+    /// Starts both simulations again from t = 0 with the current parameters and seed.
+    pub fn restart(&mut self) {
+        match World::new(
+            self.settings.params,
+            self.settings.seed,
+            &self.settings.fields,
+        ) {
+            Ok(a) => self.a = a,
+            Err(e) => self.notices.push(format!("cannot restart: {e}")),
+        }
+        self.b = None;
+        self.sync_b();
+        self.error = None;
+        self.last_frame = None;
+        self.window = RateWindow::default();
+    }
+
+    /// Switches to the scene called `name` (its parameters, from t = 0).
+    pub fn select_scene(&mut self, name: &str) {
+        if let Some(p) = scene_params(name) {
+            self.settings.scene = name.to_owned();
+            self.settings.params = p;
+            self.restart();
+        } else {
+            self.notices.push(format!("no scene called '{name}'"));
+        }
+    }
+
+    /// Puts back the current scene's parameters and restarts.
+    pub fn reset_to_scene(&mut self) {
+        let name = self.settings.scene.clone();
+        self.select_scene(&name);
+    }
+
+    /// A new seed: restarts.
+    pub fn set_seed(&mut self, seed: u64) {
+        self.settings.seed = seed;
+        self.restart();
+    }
+
+    /// Turns A/B mode on or off, or changes B's override, and follows it. An override
+    /// that B cannot run with is refused (a notice says why) and nothing changes.
+    pub fn set_ab(&mut self, on: bool, key: &str, value: &str) -> Result<(), String> {
+        let mut next = self.settings.clone();
+        next.ab.on = on;
+        next.ab.key = key.to_owned();
+        next.ab.value = value.to_owned();
+        if let Some(Err(e)) = next.b_params() {
+            self.notices.retain(|n| !n.starts_with("B: "));
+            self.notices.push(e.clone());
+            return Err(e);
+        }
+        let ab = &mut self.settings.ab;
+        if ab.key != key || ab.value != value {
+            self.b = None;
+        }
+        self.settings.ab = next.ab;
+        self.sync_b();
+        Ok(())
+    }
+
+    /// Makes B follow A's parameters (except the A/B key); drops B when A/B is off.
+    fn sync_b(&mut self) {
+        self.notices.retain(|n| !n.starts_with("B: "));
+        match self.settings.b_params() {
+            None => self.b = None,
+            Some(Err(e)) => {
+                self.b = None;
+                self.notices.push(e);
+            }
+            Some(Ok(p)) => {
+                let result = match &mut self.b {
+                    Some(b) => b.sim.set_params(p),
+                    // B starts from A's current state, with its own parameters.
+                    None => World::fork(&self.a, p, &self.settings.fields).map(|w| {
+                        self.b = Some(w);
+                    }),
+                };
+                if let Err(e) = result {
+                    self.notices.push(format!("B: {e}"));
+                }
+            }
+        }
+    }
+
+    /// Field settings changed (cell size, window): measurements start again.
+    pub fn fields_changed(&mut self) {
+        let f = self.settings.fields;
+        self.a.measure.reconfigure(&self.a.sim, &f);
+        if let Some(b) = &mut self.b {
+            b.measure.reconfigure(&b.sim, &f);
+        }
+    }
+
+    /// Starts the averages again now (keeps the simulations running).
+    pub fn restart_averages(&mut self) {
+        let f = self.settings.fields;
+        self.a.measure.reconfigure(&self.a.sim, &f);
+        if let Some(b) = &mut self.b {
+            b.measure.reconfigure(&b.sim, &f);
+        }
+    }
+
+    /// Advances one step ([`STEP_SECONDS`] × the speed factor) regardless of the budget.
+    pub fn step_once(&mut self) {
+        let dt = STEP_SECONDS * self.settings.speed.factor.max(0.01);
+        for w in std::iter::once(&mut self.a).chain(self.b.as_mut()) {
+            let t = w.sim.time() + dt;
+            w.advance_to(t);
+        }
+        self.refresh_measurements(true);
+    }
+
+    /// One frame: steps the simulations within the budget when running, updates the
+    /// rates and (every so often) the measurements. `clock` gives wall time in s.
+    pub fn frame(&mut self, clock: &dyn Fn() -> f64) -> FrameReport {
+        let now = clock();
+        let gap = self
+            .last_frame
+            .map_or(0.0, |t| (now - t).clamp(0.0, MAX_FRAME_GAP));
+        self.last_frame = Some(now);
+        let w = &mut self.window;
+        let start = *w.start.get_or_insert(now);
+        if w.frames == 0 {
+            w.sim_start = self.a.sim.time();
+        }
+        w.frames += 1;
+
+        let mut report = FrameReport {
+            reached: true,
+            ..FrameReport::default()
+        };
+        // Maps and analysis first: their (occasional) cost comes out of this frame's budget.
+        let before_refresh = clock();
+        self.refresh_measurements(false);
+        let refresh = clock() - before_refresh;
+        if self.settings.running {
+            let speed = self.settings.speed;
+            let budget = (speed.budget_ms.clamp(1.0, 100.0) * 1e-3 - refresh).max(0.5e-3);
+            // Real time: each world aims at where it should be, catching up on what a
+            // busy frame left undone, but never by more than MAX_FRAME_GAP.
+            let target = |w: &World| {
+                if speed.max {
+                    return f64::INFINITY;
+                }
+                let t = w.sim.time();
+                let behind = w.target.map_or(t, |old| old.max(t));
+                (behind + speed.factor * gap).min(t + speed.factor * MAX_FRAME_GAP)
+            };
+            let mut targets = vec![target(&self.a)];
+            self.a.target = targets[0].is_finite().then_some(targets[0]);
+            let mut worlds: Vec<&mut dyn super::budget::Chunked> = vec![&mut self.a];
+            if let Some(b) = &mut self.b {
+                let tb = target(b);
+                b.target = tb.is_finite().then_some(tb);
+                targets.push(tb);
+                worlds.push(b);
+            }
+            report = self.stepper.step(&mut worlds, &targets, budget, clock);
+        } else {
+            self.a.target = None;
+            if let Some(b) = &mut self.b {
+                b.target = None;
+            }
+        }
+        let w = &mut self.window;
+        w.events += report.events;
+        w.step_wall += report.wall;
+        w.behind |= !report.reached && !self.settings.speed.max;
+        let span = now - start;
+        if span >= RATE_WINDOW {
+            self.rates = Rates {
+                fps: f64::from(w.frames) / span,
+                events_per_s: w.events as f64 / span,
+                sim_per_wall: (self.a.sim.time() - w.sim_start) / span,
+                behind: w.behind,
+                step_ms: 1e3 * w.step_wall / f64::from(w.frames),
+                frame_cpu_ms: self.rates.frame_cpu_ms,
+            };
+            self.window = RateWindow::default();
+            self.window.start = Some(now);
+            self.window.sim_start = self.a.sim.time();
+        }
+        report
+    }
+
+    /// Recomputes fields and analysis if they are due (or `force`).
+    pub fn refresh_measurements(&mut self, force: bool) {
+        let f = self.settings.fields;
+        self.a.measure.refresh(&self.a.sim, &f, force);
+        if let Some(b) = &mut self.b {
+            b.measure.refresh(&b.sim, &f, force);
+        }
+    }
+
+    /// The status for tests and embedding (`window.grainbox.status()`), as JSON.
+    pub fn status(&self) -> serde_json::Value {
+        let world = |w: &World| {
+            let snap = w.measure.snapshot();
+            serde_json::json!({
+                "sim_time": w.sim.time(),
+                "events": w.sim.counters().total(),
+                "counters": w.sim.counters(),
+                "n": w.sim.len(),
+                "generation": w.sim.generation(),
+                "params": w.sim.params().resolved_json(),
+                "mean_packing": w.mean_packing(),
+                "fields": snap.map(|s| s.summary_json()),
+            })
+        };
+        let mut status = world(&self.a);
+        if let Some(map) = status.as_object_mut() {
+            map.insert("fps".into(), serde_json::json!(self.rates.fps));
+            map.insert(
+                "events_per_s".into(),
+                serde_json::json!(self.rates.events_per_s),
+            );
+            map.insert(
+                "sim_per_wall".into(),
+                serde_json::json!(self.rates.sim_per_wall),
+            );
+            map.insert(
+                "frame_cpu_ms".into(),
+                serde_json::json!(self.rates.frame_cpu_ms),
+            );
+            map.insert("running".into(), serde_json::json!(self.settings.running));
+            map.insert("scene".into(), serde_json::json!(self.settings.scene));
+            map.insert("seed".into(), serde_json::json!(self.settings.seed));
+            map.insert(
+                "query".into(),
+                serde_json::json!(super::url::query_from_settings(&self.settings)),
+            );
+            map.insert("messages".into(), serde_json::json!(self.notices));
+            map.insert(
+                "error".into(),
+                serde_json::json!(self.error.as_ref().map(ToString::to_string)),
+            );
+            map.insert(
+                "b".into(),
+                self.b.as_ref().map_or(serde_json::Value::Null, world),
+            );
+        }
+        status
+    }
+}
+
+/// The default parameters always run; if they did not, nothing could be shown.
+#[cold]
+fn unreachable_world(e: &ParamError) -> World {
+    panic!("the default parameters cannot run: {e}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::Cell;
+
+    fn small() -> Settings {
+        let mut s = Settings::default();
+        s.params.n = 200;
+        s
+    }
+
+    #[test]
+    fn a_change_reaches_the_running_simulation_without_restart() {
+        let mut s = Session::new(small());
+        s.a.sim.advance(0.05);
+        let t = s.a.sim.time();
+        s.set("alpha_w", "0.5").expect("valid");
+        assert_eq!(s.a.sim.params().alpha_w, 0.5);
+        assert_eq!(s.settings.params.alpha_w, 0.5);
+        assert_eq!(s.a.sim.time(), t, "no restart");
+        assert!(s.error.is_none());
+    }
+
+    #[test]
+    fn a_refused_change_keeps_the_last_good_value() {
+        let mut s = Session::new(small());
+        let before = s.settings.params;
+        let e = s.set("alpha_w", "7").expect_err("outside [0, 1]");
+        assert_eq!(e.key, "alpha_w");
+        let e = s.set("n", "1000000").expect_err("does not fit");
+        assert_eq!(e.key, "n");
+        assert_eq!(s.settings.params, before);
+        assert_eq!(*s.a.sim.params(), before);
+        assert!(s.error.is_some());
+        s.set("alpha_w", "0.6").expect("valid");
+        assert!(s.error.is_none(), "a good change clears the error");
+    }
+
+    #[test]
+    fn b_follows_a_except_for_its_key() {
+        let mut s = Session::new(small());
+        s.set_ab(true, "alpha_w", "1").expect("valid");
+        let b = s.b.as_ref().expect("B runs");
+        assert_eq!(b.sim.params().alpha_w, 1.0);
+        s.set("tilt", "0.08").expect("valid");
+        s.set("alpha_w", "0.3").expect("valid");
+        let b = s.b.as_ref().expect("B runs");
+        assert_eq!(b.sim.params().tilt, 0.08);
+        assert_eq!(b.sim.params().alpha_w, 1.0);
+        assert!(s.set_ab(true, "alpha_w", "7").is_err());
+        assert_eq!(s.settings.ab.value, "1", "a bad override changes nothing");
+        assert!(s.b.is_some());
+        s.set_ab(false, "alpha_w", "1").expect("off");
+        assert!(s.b.is_none());
+    }
+
+    #[test]
+    fn frames_advance_in_real_time_and_stop_when_paused() {
+        let mut s = Session::new(small());
+        let wall = Cell::new(0.0);
+        for _ in 0..10 {
+            s.frame(&|| wall.get());
+            wall.set(wall.get() + 0.02);
+        }
+        // 9 gaps of 20 ms at factor 1 (the first frame has no gap).
+        assert!((s.a.sim.time() - 0.18).abs() < 1e-9, "{}", s.a.sim.time());
+        s.settings.running = false;
+        let t = s.a.sim.time();
+        s.frame(&|| wall.get() + 1.0);
+        assert_eq!(s.a.sim.time(), t);
+        s.step_once();
+        assert!((s.a.sim.time() - t - STEP_SECONDS).abs() < 1e-9);
+    }
+
+    #[test]
+    fn scenes_and_resets() {
+        let mut s = Session::new(small());
+        s.select_scene("elastic-walls");
+        assert_eq!(s.a.sim.params().alpha_w, 1.0);
+        s.set("alpha_w", "0.4").expect("valid");
+        s.reset_to_scene();
+        assert_eq!(s.a.sim.params().alpha_w, 1.0);
+        assert_eq!(s.a.sim.time(), 0.0);
+        s.select_scene("nowhere");
+        assert!(s.notices.iter().any(|n| n.contains("nowhere")));
+    }
+
+    #[test]
+    fn status_has_what_the_browser_test_reads() {
+        let s = Session::new(small());
+        let v = s.status();
+        for key in [
+            "sim_time", "events", "n", "params", "fps", "query", "messages",
+        ] {
+            assert!(v.get(key).is_some(), "no {key} in {v}");
+        }
+        assert_eq!(v["n"], 200);
+        assert_eq!(v["params"]["alpha_w"], 0.7);
+    }
+}

@@ -1,0 +1,269 @@
+//! [`Settings`]: everything the user chose, saved across reloads (eframe persistence) and
+//! written into the URL. Plain data; the running simulations live in
+//! [`super::session::Session`].
+
+use serde::{Deserialize, Serialize};
+
+use crate::sim::{SimParams, scenes};
+
+/// The scene a fresh app starts with.
+pub const DEFAULT_SCENE: &str = "experiment";
+/// The seed a fresh app starts with.
+pub const DEFAULT_SEED: u64 = 1;
+
+/// How fast the simulation runs.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Speed {
+    /// Run as fast as the frame budget allows (else `factor` × real time).
+    pub max: bool,
+    /// Simulated seconds per wall-clock second when not `max` (default: 1).
+    pub factor: f64,
+    /// Wall time per frame the simulation may use, ms (default: 8).
+    pub budget_ms: f64,
+}
+
+impl Default for Speed {
+    fn default() -> Self {
+        Self {
+            max: false,
+            factor: 1.0,
+            budget_ms: 8.0,
+        }
+    }
+}
+
+/// Which layers the central view draws (any combination).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Overlays {
+    /// The disks.
+    pub disks: bool,
+    /// Convection: mean-velocity arrows, stream-function contours, roll centres.
+    pub cells: bool,
+    /// Packing fraction ν (black → yellow).
+    pub density: bool,
+    /// Temperature T/v0² (black → red).
+    pub temperature: bool,
+}
+
+impl Default for Overlays {
+    fn default() -> Self {
+        Self {
+            disks: true,
+            cells: true,
+            density: false,
+            temperature: false,
+        }
+    }
+}
+
+impl Overlays {
+    /// Names for the URL, in order.
+    pub const NAMES: [&'static str; 4] = ["disks", "cells", "density", "temperature"];
+
+    /// The layers as a comma-separated list (`disks,cells`), `none` when empty.
+    pub fn to_list(self) -> String {
+        let on = [self.disks, self.cells, self.density, self.temperature];
+        let names: Vec<&str> = Self::NAMES
+            .iter()
+            .zip(on)
+            .filter_map(|(n, on)| on.then_some(*n))
+            .collect();
+        if names.is_empty() {
+            "none".to_owned()
+        } else {
+            names.join(",")
+        }
+    }
+
+    /// Parses [`Overlays::to_list`]'s format (names from [`Overlays::NAMES`], or `none`).
+    pub fn from_list(text: &str) -> Result<Self, String> {
+        let mut o = Self {
+            disks: false,
+            cells: false,
+            density: false,
+            temperature: false,
+        };
+        for name in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+            match name {
+                "none" => {}
+                "disks" => o.disks = true,
+                "cells" => o.cells = true,
+                "density" => o.density = true,
+                "temperature" => o.temperature = true,
+                other => {
+                    return Err(format!(
+                        "'{other}' is not a layer (use {})",
+                        Self::NAMES.join(", ")
+                    ));
+                }
+            }
+        }
+        Ok(o)
+    }
+}
+
+/// The layout of the central view.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Layout {
+    /// One box with the chosen overlays.
+    #[default]
+    Single,
+    /// Velocity | temperature | density side by side (the paper's Fig. 2).
+    Three,
+}
+
+/// A/B comparison: a second simulation with the same parameters except one key.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct AbConfig {
+    /// Whether the second simulation runs.
+    pub on: bool,
+    /// The key B overrides (one of [`crate::sim::params::PARAM_KEYS`]).
+    pub key: String,
+    /// B's value for `key`, as text.
+    pub value: String,
+}
+
+impl Default for AbConfig {
+    fn default() -> Self {
+        Self {
+            on: false,
+            key: "alpha_w".to_owned(),
+            value: "1".to_owned(),
+        }
+    }
+}
+
+/// Fields and plots.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct FieldSettings {
+    /// Side of a map cell, mm (default: 10).
+    pub cell: f64,
+    /// Averaging window, simulated s; 0 means cumulative (default: 0).
+    pub window: f64,
+    /// Height of the T(x), ν(x) cut, as a fraction of the box height (default: 0.1).
+    pub cut: f64,
+    /// Whether the plots are shown.
+    pub plots: bool,
+}
+
+impl Default for FieldSettings {
+    fn default() -> Self {
+        Self {
+            cell: 10.0,
+            window: 0.0,
+            cut: 0.1,
+            plots: true,
+        }
+    }
+}
+
+/// Everything the user chose. Old saved states still load (`#[serde(default)]`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Settings {
+    /// Name of the scene the parameters started from.
+    pub scene: String,
+    /// The parameters (the last good value of every control).
+    pub params: SimParams,
+    /// Seed of the random numbers.
+    pub seed: u64,
+    /// Whether the simulation runs.
+    pub running: bool,
+    /// Speed.
+    pub speed: Speed,
+    /// Layers of the view.
+    pub overlays: Overlays,
+    /// Layout of the view.
+    pub layout: Layout,
+    /// A/B comparison.
+    pub ab: AbConfig,
+    /// Fields and plots.
+    pub fields: FieldSettings,
+    /// Colour disks by speed (else plain).
+    pub colour_by_speed: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            scene: DEFAULT_SCENE.to_owned(),
+            params: scene_params(DEFAULT_SCENE).unwrap_or_default(),
+            seed: DEFAULT_SEED,
+            running: true,
+            speed: Speed::default(),
+            overlays: Overlays::default(),
+            layout: Layout::default(),
+            ab: AbConfig::default(),
+            fields: FieldSettings::default(),
+            colour_by_speed: false,
+        }
+    }
+}
+
+/// The parameters of the scene called `name`.
+pub fn scene_params(name: &str) -> Option<SimParams> {
+    scenes::find(name).map(|s| s.params)
+}
+
+impl Settings {
+    /// The parameters B runs with: A's, with the A/B key overridden (`None` when A/B is
+    /// off or the override is not valid).
+    pub fn b_params(&self) -> Option<Result<SimParams, String>> {
+        if !self.ab.on {
+            return None;
+        }
+        let mut p = self.params;
+        Some(
+            p.set(&self.ab.key, &self.ab.value)
+                .and_then(|()| p.validate())
+                .map(|()| p)
+                .map_err(|e| format!("B: {e}")),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn overlays_round_trip_through_text() {
+        for bits in 0..16u8 {
+            let o = Overlays {
+                disks: bits & 1 != 0,
+                cells: bits & 2 != 0,
+                density: bits & 4 != 0,
+                temperature: bits & 8 != 0,
+            };
+            assert_eq!(Overlays::from_list(&o.to_list()), Ok(o));
+        }
+        assert!(Overlays::from_list("disks,warp").is_err());
+    }
+
+    #[test]
+    fn old_saved_state_still_loads() {
+        let s: Settings = serde_json::from_str(r#"{"seed": 7, "gone_field": 1}"#).expect("loads");
+        assert_eq!(s.seed, 7);
+        assert_eq!(s.scene, DEFAULT_SCENE);
+        let back: Settings =
+            serde_json::from_str(&serde_json::to_string(&s).expect("saves")).expect("loads");
+        assert_eq!(back, s);
+    }
+
+    #[test]
+    fn b_overrides_one_key() {
+        let mut s = Settings::default();
+        assert!(s.b_params().is_none());
+        s.ab.on = true;
+        let b = s.b_params().expect("on").expect("valid");
+        assert_eq!(b.alpha_w, 1.0);
+        assert_eq!(b.n, s.params.n);
+        s.ab.value = "7".into();
+        assert!(s.b_params().expect("on").is_err());
+    }
+}

@@ -1,0 +1,318 @@
+//! Whole-app tests with egui_kittest: headless, no GPU (nothing is rendered), the
+//! simulation paused or tiny so that each test takes well under a second.
+
+use egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+
+use super::GrainboxApp;
+use super::state::Settings;
+
+fn small_paused() -> Settings {
+    let mut s = Settings::default();
+    s.params.n = 200;
+    s.running = false;
+    s
+}
+
+fn harness(query: &str, saved: Settings) -> Harness<'static, GrainboxApp> {
+    let query = query.to_owned();
+    Harness::builder()
+        .with_size(egui::vec2(1400.0, 900.0))
+        .build_eframe(move |_cc| GrainboxApp::from_query(&query, saved))
+}
+
+#[test]
+fn the_panel_shows_scene_controls_and_readouts() {
+    let mut h = harness("", small_paused());
+    h.run_steps(3);
+    for label in [
+        "Scene",
+        "Parameters",
+        "View",
+        "Fields",
+        "Reset to scene",
+        "Step",
+    ] {
+        h.get_by_label(label);
+    }
+    for slider in [
+        "tilt θ (rad)",
+        "frequency f (Hz)",
+        "disks N",
+        "wall restitution α_w",
+    ] {
+        h.get_by_role_and_label(Role::Slider, slider);
+    }
+    h.get_by_label_contains("events/s");
+    // The scene's description is shown.
+    h.get_by_label_contains("Dissipative side walls");
+}
+
+#[test]
+fn alpha_w_set_through_the_app_reaches_the_simulation() {
+    let mut h = harness("", small_paused());
+    h.run_steps(2);
+    let t = h.state().session().a.sim.time();
+    h.state().session().set("alpha_w", "0.45").expect("valid");
+    h.run_steps(2);
+    let app = h.state();
+    let s = app.session();
+    assert_eq!(s.a.sim.params().alpha_w, 0.45);
+    assert_eq!(s.a.sim.time(), t, "changed live, not restarted");
+    assert!(super::url::query_from_settings(&s.settings).contains("alpha_w=0.45"));
+}
+
+#[test]
+fn the_alpha_w_slider_changes_the_simulation() {
+    let mut h = harness("", small_paused());
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "wall restitution α_w")
+        .set_value_accesskit(0.3);
+    h.run_steps(2);
+    let alpha_w = h.state().session().a.sim.params().alpha_w;
+    assert!((alpha_w - 0.3).abs() < 1e-9, "α_w = {alpha_w}");
+}
+
+#[test]
+fn a_refused_change_is_shown_and_the_slider_keeps_the_last_good_value() {
+    let mut h = harness("", small_paused());
+    h.run_steps(2);
+    assert!(h.state().session().set("n", "900000").is_err());
+    h.run_steps(2);
+    h.get_by_label_contains("! n:");
+    assert_eq!(h.state().session().settings.params.n, 200);
+}
+
+#[test]
+fn bad_url_values_are_shown_and_ignored() {
+    let mut h = harness(
+        "?scene=experiment&n=banana&alpha_w=7&tilt=0.08",
+        small_paused(),
+    );
+    h.run_steps(2);
+    h.get_by_label_contains("n=banana");
+    h.get_by_label_contains("alpha_w=7");
+    let app = h.state();
+    let s = app.session();
+    assert_eq!(s.a.sim.params().tilt, 0.08);
+    assert_eq!(s.a.sim.params().alpha_w, 0.7);
+}
+
+#[test]
+fn space_toggles_play_and_s_steps() {
+    let mut h = harness("", small_paused());
+    h.run_steps(2);
+    h.key_press(egui::Key::Space);
+    h.run_steps(1);
+    assert!(h.state().session().settings.running);
+    h.key_press(egui::Key::Space);
+    h.run_steps(1);
+    assert!(!h.state().session().settings.running);
+    let t = h.state().session().a.sim.time();
+    h.key_press(egui::Key::S);
+    h.run_steps(1);
+    assert!(h.state().session().a.sim.time() > t);
+}
+
+#[test]
+fn running_frames_advance_the_simulation_and_draw_the_maps() {
+    let mut s = small_paused();
+    s.running = true;
+    s.overlays.density = true;
+    s.overlays.temperature = true;
+    let mut h = harness("", s);
+    for _ in 0..30 {
+        h.step();
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let app = h.state();
+    let s = app.session();
+    assert!(s.a.sim.time() > 0.0);
+    assert!(s.a.measure.snapshot().is_some(), "fields were refreshed");
+}
+
+#[test]
+fn ab_and_three_panel_layouts_draw() {
+    let mut h = harness(
+        "?layout=three&ab=alpha_w:1&paused=1&n=200",
+        Settings::default(),
+    );
+    h.run_steps(3);
+    h.state().session().step_once();
+    h.run_steps(2);
+    h.get_by_label("A/B comparison");
+    let app = h.state();
+    let s = app.session();
+    let b = s.b.as_ref().expect("B runs");
+    assert_eq!(b.sim.params().alpha_w, 1.0);
+    assert_eq!(s.a.sim.params().alpha_w, 0.7);
+}
+
+/// Frame CPU time of the whole app (stepping within the budget, meshes, UI layout and
+/// tessellation; no GPU) at N = 4000, paced at 60 fps. A measurement, not a check:
+///
+///   cargo test --release --lib frame_cpu_time -- --ignored --nocapture
+#[test]
+#[ignore = "timing: run in release with --ignored --nocapture"]
+fn frame_cpu_time_at_n4000() {
+    use web_time::{Duration, Instant};
+    for (query, label) in [
+        (
+            "n=4000&overlays=disks,cells",
+            "experiment box 175×600, N=4000, ×1 real time",
+        ),
+        (
+            "scene=width-1440&overlays=disks,cells,density,temperature",
+            "width-1440 (N=4000), all overlays, ×1 real time",
+        ),
+        (
+            "scene=width-1440&speed=max",
+            "width-1440 (N=4000), as fast as possible",
+        ),
+        (
+            "scene=width-1440&layout=three&ab=alpha_w:1",
+            "width-1440 (N=4000), A/B in three panels, ×1 real time",
+        ),
+        (
+            "scene=width-1440&paused=1&overlays=disks,cells,density,temperature",
+            "width-1440, paused (UI only)",
+        ),
+    ] {
+        let mut h = harness(query, Settings::default());
+        h.run_steps(5);
+        let (mut frames, mut tess, mut step_ms) = (Vec::new(), Vec::new(), Vec::new());
+        for i in 0..240 {
+            let t0 = Instant::now();
+            h.step();
+            let ui = t0.elapsed();
+            let shapes = h.output().shapes.clone();
+            let t1 = Instant::now();
+            let prims = h.ctx.tessellate(shapes, 1.0);
+            let te = t1.elapsed();
+            assert!(!prims.is_empty());
+            if i >= 40 {
+                frames.push((ui + te).as_secs_f64() * 1e3);
+                tess.push(te.as_secs_f64() * 1e3);
+                step_ms.push(h.state().session().rates.step_ms);
+            }
+            let spent = t0.elapsed();
+            if let Some(rest) = Duration::from_secs_f64(1.0 / 60.0).checked_sub(spent) {
+                std::thread::sleep(rest);
+            }
+        }
+        let stats = |v: &mut Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            let mean = v.iter().sum::<f64>() / v.len() as f64;
+            (mean, v[v.len() / 2], v[v.len() * 95 / 100])
+        };
+        let (fm, f50, f95) = stats(&mut frames);
+        let (tm, _, _) = stats(&mut tess);
+        let (sm, _, _) = stats(&mut step_ms);
+        let app = h.state();
+        let s = app.session();
+        println!(
+            "{label}: frame CPU mean {fm:.2} ms (median {f50:.2}, p95 {f95:.2}); of which \
+             stepping {sm:.2} ms, tessellation {tm:.2} ms; {:.2} M events/s, {:.3} sim s per \
+             wall s, sim t = {:.2} s",
+            s.rates.events_per_s / 1e6,
+            s.rates.sim_per_wall,
+            s.a.sim.time()
+        );
+    }
+}
+
+/// Where a frame's time goes at N = 4000 (width-1440 scene), piece by piece. A
+/// measurement, not a check:
+///
+///   cargo test --release --lib cost_breakdown -- --ignored --nocapture
+#[test]
+#[ignore = "timing: run in release with --ignored --nocapture"]
+fn cost_breakdown_at_n4000() {
+    use super::world::World;
+    use web_time::Instant;
+    let settings = super::state::FieldSettings::default();
+    let p = crate::sim::scenes::find("width-1440")
+        .expect("scene")
+        .params;
+    let mut w = World::new(p, 1, &settings).expect("runs");
+    let t0 = Instant::now();
+    w.advance_to(3.0);
+    let run = t0.elapsed().as_secs_f64();
+    let events = w.sim.counters().total();
+    println!(
+        "3 s simulated in {run:.2} s wall: {:.2} M events/s",
+        events as f64 / run / 1e6
+    );
+    let time = |label: &str, reps: u32, f: &mut dyn FnMut()| {
+        let t = Instant::now();
+        for _ in 0..reps {
+            f();
+        }
+        println!(
+            "{label}: {:.3} ms",
+            1e3 * t.elapsed().as_secs_f64() / f64::from(reps)
+        );
+    };
+    let mut fields = None;
+    time("sampler.fields()", 5, &mut || {
+        fields = Some(w.measure.sampler_mut().fields())
+    });
+    let fields = fields.expect("computed");
+    time("analysis::convection()", 5, &mut || {
+        crate::sim::analysis::convection(&fields, w.sim.geometry());
+    });
+    w.measure.refresh(&w.sim, &settings, true);
+    let snap = w.measure.snapshot().expect("snapshot");
+    let rect = egui::Rect::from_min_size(egui::pos2(0.0, 0.0), egui::vec2(1100.0, 500.0));
+    let t = super::transform::BoxTransform::fit(rect, w.sim.geometry());
+    time("disk mesh", 20, &mut || {
+        super::disks::disk_mesh(&w.sim, &t, false);
+    });
+    time("map image (both)", 20, &mut || {
+        super::maps::map_image(&snap.fields, super::maps::MapKind::Density);
+        super::maps::map_image(&snap.fields, super::maps::MapKind::Temperature);
+    });
+    let mut contours = Vec::new();
+    time("ψ contours (once per snapshot)", 5, &mut || {
+        contours = super::flow::psi_contours(snap);
+    });
+    let ctx = egui::Context::default();
+    time("flow overlay (arrows, contour quads)", 20, &mut || {
+        let painter = egui::Painter::new(ctx.clone(), egui::LayerId::background(), rect);
+        super::flow::draw_flow(&painter, snap, &contours, &t);
+    });
+    println!("grid {} × {}", snap.fields.nx, snap.fields.ny);
+}
+
+/// Renders the app (wgpu, software GPU) to `$GRAINBOX_PREVIEW` (default
+/// target/app-preview.png) after a few simulated seconds, for a look by eye:
+///
+///   cargo test --lib render_preview -- --ignored
+#[test]
+#[ignore = "needs a (software) GPU; writes a PNG to look at"]
+fn render_preview() {
+    let query = std::env::var("GRAINBOX_PREVIEW_QUERY")
+        .unwrap_or_else(|_| "overlays=disks,cells,density,temperature&paused=1".to_owned());
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1400.0, 900.0))
+        .wgpu()
+        .build_eframe(move |_cc| GrainboxApp::from_query(&query, Settings::default()));
+    {
+        let app = h.state();
+        let mut s = app.session();
+        let t = s.a.sim.time() + 4.0;
+        s.a.advance_to(t);
+        if let Some(b) = &mut s.b {
+            b.advance_to(t);
+        }
+        s.refresh_measurements(true);
+    }
+    h.run_steps(4);
+    let image = h.render().expect("renders");
+    let path = std::env::var("GRAINBOX_PREVIEW").unwrap_or_else(|_| {
+        concat!(env!("CARGO_MANIFEST_DIR"), "/target/app-preview.png").to_owned()
+    });
+    image.save(&path).expect("saves");
+    println!("wrote {path}");
+}

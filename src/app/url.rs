@@ -1,0 +1,470 @@
+//! The URL's query string ↔ [`Settings`], as pure functions (tested natively; the browser
+//! glue is in `web.rs`).
+//!
+//! Keys: `scene`, `seed`, every key of [`SimParams::set`], and the view's `overlays`
+//! (`disks,cells,density,temperature` or `none`), `layout` (`single`, `three`), `speed`
+//! (a factor of real time or `max`), `paused` (`1`), `ab` (`key:value` or `off`), `cell`
+//! (map cell, mm) and `window` (averaging window, s; 0 = cumulative). A bad value is
+//! ignored with a message; nothing else is affected.
+
+use super::state::{DEFAULT_SCENE, Layout, Overlays, Settings, scene_params};
+use crate::sim::params::PARAM_KEYS;
+use crate::sim::{ParamError, SimParams, scenes};
+
+/// What a query string asked for: the settings to start with, and a message per value
+/// that was ignored.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UrlOutcome {
+    /// The settings to start with.
+    pub settings: Settings,
+    /// One readable message per ignored value.
+    pub messages: Vec<String>,
+}
+
+/// Splits `a=1&b=x%20y` (with or without the leading `?`) into decoded pairs, in order.
+pub fn parse_query(query: &str) -> Vec<(String, String)> {
+    query
+        .trim_start_matches('?')
+        .split('&')
+        .filter(|part| !part.is_empty())
+        .map(|part| match part.split_once('=') {
+            Some((k, v)) => (decode(k), decode(v)),
+            None => (decode(part), String::new()),
+        })
+        .collect()
+}
+
+/// Percent-decodes one query component (`+` is a space; bad escapes stay as written).
+pub fn decode(text: &str) -> String {
+    let bytes = text.as_bytes();
+    let hex = |b: u8| (b as char).to_digit(16).map(|d| d as u8);
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        let escaped = match bytes.get(i..i + 3) {
+            Some([b'%', hi, lo]) => hex(*hi).zip(hex(*lo)).map(|(h, l)| h * 16 + l),
+            _ => None,
+        };
+        match (escaped, bytes[i]) {
+            (Some(b), _) => {
+                out.push(b);
+                i += 3;
+            }
+            (None, b'+') => {
+                out.push(b' ');
+                i += 1;
+            }
+            (None, b) => {
+                out.push(b);
+                i += 1;
+            }
+        }
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// Percent-encodes one query component (keeps letters, digits and `-._~,:`).
+pub fn encode(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for b in text.bytes() {
+        if b.is_ascii_alphanumeric() || b"-._~,:".contains(&b) {
+            out.push(b as char);
+        } else {
+            out.push_str(&format!("%{b:02X}"));
+        }
+    }
+    out
+}
+
+/// The settings a query string asks for. An empty query keeps `saved` (the persisted
+/// settings); any other query starts from its scene (default `experiment`) so that a
+/// link shows the same thing to everyone. `fits` is asked whether the final parameters
+/// can actually be laid out (e.g. `|p, seed| Simulation::new(*p, seed).map(drop)`); a
+/// refusal drops the key it names.
+pub fn settings_from_query(
+    query: &str,
+    saved: &Settings,
+    fits: impl Fn(&SimParams, u64) -> Result<(), ParamError>,
+) -> UrlOutcome {
+    let pairs = parse_query(query);
+    if pairs.is_empty() {
+        return UrlOutcome {
+            settings: saved.clone(),
+            messages: Vec::new(),
+        };
+    }
+    let mut messages = Vec::new();
+    let mut s = Settings::default();
+    let mut ignore = |key: &str, value: &str, why: &str| {
+        messages.push(format!("URL: ignored {key}={value}: {why}"));
+    };
+
+    // The scene first: the parameters start from it.
+    if let Some((_, name)) = pairs.iter().rev().find(|(k, _)| k == "scene") {
+        match scene_params(name) {
+            Some(p) => {
+                s.scene = name.clone();
+                s.params = p;
+            }
+            None => ignore(
+                "scene",
+                name,
+                &format!("no such scene (known: {})", scenes::names()),
+            ),
+        }
+    }
+
+    // Parameter keys, each parsed on its own.
+    let mut sets: Vec<(String, String)> = Vec::new();
+    for (key, value) in &pairs {
+        if PARAM_KEYS.contains(&key.as_str()) {
+            let mut probe = SimParams::default();
+            match probe.set(key, value) {
+                Ok(()) => {
+                    sets.retain(|(k, _)| k != key);
+                    sets.push((key.clone(), value.clone()));
+                }
+                Err(e) => ignore(key, value, &e.message),
+            }
+        } else {
+            match apply_view_key(&mut s, key, value) {
+                Ok(()) => {}
+                Err(why) => ignore(key, value, &why),
+            }
+        }
+    }
+
+    // Together they must make a valid, placeable system: drop offenders one at a time.
+    let base = s.params;
+    loop {
+        let mut p = base;
+        for (k, v) in &sets {
+            // Parsed once already: cannot fail.
+            p.set(k, v).ok();
+        }
+        let check = p.validate().and_then(|()| fits(&p, s.seed));
+        match check {
+            Ok(()) => {
+                s.params = p;
+                break;
+            }
+            Err(e) => {
+                let at = sets
+                    .iter()
+                    .position(|(k, _)| *k == e.key)
+                    .unwrap_or(sets.len().saturating_sub(1));
+                if sets.is_empty() {
+                    // The scene itself does not fit (cannot happen for built-in scenes).
+                    messages.push(format!("URL: {e}"));
+                    s.params = SimParams::default();
+                    break;
+                }
+                let (k, v) = sets.remove(at);
+                ignore(&k, &v, &e.to_string());
+            }
+        }
+    }
+    UrlOutcome {
+        settings: s,
+        messages,
+    }
+}
+
+/// Applies one of the view keys (`seed`, `overlays`, …); `scene` was handled already.
+fn apply_view_key(s: &mut Settings, key: &str, value: &str) -> Result<(), String> {
+    let v = value.trim();
+    match key {
+        "scene" => {}
+        "seed" => {
+            s.seed = v
+                .parse()
+                .map_err(|_| format!("'{v}' is not a whole number ≥ 0"))?;
+        }
+        "overlays" => s.overlays = Overlays::from_list(v)?,
+        "layout" => {
+            s.layout = match v {
+                "single" => Layout::Single,
+                "three" => Layout::Three,
+                _ => return Err("use single or three".into()),
+            }
+        }
+        "speed" => {
+            if v == "max" {
+                s.speed.max = true;
+            } else {
+                let k: f64 = v
+                    .parse()
+                    .map_err(|_| format!("'{v}' is neither a number nor max"))?;
+                if !(k > 0.0 && k <= 1e4) {
+                    return Err("must be in (0, 10000]".into());
+                }
+                s.speed.max = false;
+                s.speed.factor = k;
+            }
+        }
+        "paused" => s.running = !matches!(v, "1" | "true" | "yes" | ""),
+        "ab" => {
+            if v == "off" || v.is_empty() {
+                s.ab.on = false;
+            } else {
+                let (k, val) = v
+                    .split_once(':')
+                    .ok_or("use key:value, e.g. ab=alpha_w:1, or off")?;
+                SimParams::default()
+                    .set(k, val)
+                    .map_err(|e| e.to_string())?;
+                s.ab.on = true;
+                s.ab.key = k.to_owned();
+                s.ab.value = val.to_owned();
+            }
+        }
+        "cell" => {
+            let c: f64 = v.parse().map_err(|_| format!("'{v}' is not a number"))?;
+            if !(1.0..=200.0).contains(&c) {
+                return Err("must be in [1, 200] mm".into());
+            }
+            s.fields.cell = c;
+        }
+        "window" => {
+            let w: f64 = v.parse().map_err(|_| format!("'{v}' is not a number"))?;
+            if !(0.0..=1e4).contains(&w) {
+                return Err("must be in [0, 10000] s (0 = cumulative)".into());
+            }
+            s.fields.window = w;
+        }
+        _ => {
+            return Err(format!(
+                "unknown key (known: scene, seed, {}, overlays, layout, speed, paused, ab, \
+                 cell, window)",
+                PARAM_KEYS.join(", ")
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The query string (without `?`) that reproduces `s`: scene and seed always, then only
+/// what differs from the scene and from the default view.
+pub fn query_from_settings(s: &Settings) -> String {
+    let mut parts = vec![
+        format!("scene={}", encode(&s.scene)),
+        format!("seed={}", s.seed),
+    ];
+    let scene = scene_params(&s.scene)
+        .or_else(|| scene_params(DEFAULT_SCENE))
+        .unwrap_or_default();
+    for key in PARAM_KEYS {
+        let (now, was) = (s.params.get(key), scene.get(key));
+        if now != was
+            && let Some(v) = now
+        {
+            parts.push(format!("{key}={}", encode(&v)));
+        }
+    }
+    let d = Settings::default();
+    if s.overlays != d.overlays {
+        parts.push(format!("overlays={}", s.overlays.to_list()));
+    }
+    if s.layout != d.layout {
+        parts.push("layout=three".to_owned());
+    }
+    if s.speed.max {
+        parts.push("speed=max".to_owned());
+    } else if s.speed.factor != d.speed.factor {
+        parts.push(format!("speed={}", s.speed.factor));
+    }
+    if !s.running {
+        parts.push("paused=1".to_owned());
+    }
+    if s.ab.on {
+        parts.push(format!("ab={}:{}", encode(&s.ab.key), encode(&s.ab.value)));
+    }
+    if s.fields.cell != d.fields.cell {
+        parts.push(format!("cell={}", s.fields.cell));
+    }
+    if s.fields.window != d.fields.window {
+        parts.push(format!("window={}", s.fields.window));
+    }
+    parts.join("&")
+}
+
+/// Least wall time between two URL rewrites, s (browsers throttle `replaceState`).
+pub const URL_WRITE_INTERVAL: f64 = 0.3;
+
+/// Decides when the page URL should follow the controls: at most every
+/// [`URL_WRITE_INTERVAL`], and once more after the last change.
+#[derive(Clone, Debug, Default)]
+pub struct UrlFollower {
+    written: Option<String>,
+    last_write: f64,
+}
+
+impl UrlFollower {
+    /// The query written last.
+    pub fn written(&self) -> Option<&str> {
+        self.written.as_deref()
+    }
+
+    /// The query to write now, if `query` differs from the last one written and the
+    /// interval has passed (`now` in wall s).
+    pub fn update(&mut self, query: &str, now: f64) -> Option<String> {
+        if self.written.as_deref() == Some(query) {
+            return None;
+        }
+        if self.written.is_some() && now - self.last_write < URL_WRITE_INTERVAL {
+            return None;
+        }
+        self.written = Some(query.to_owned());
+        self.last_write = now;
+        Some(query.to_owned())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ok(_: &SimParams, _: u64) -> Result<(), ParamError> {
+        Ok(())
+    }
+
+    fn from(query: &str) -> UrlOutcome {
+        settings_from_query(query, &Settings::default(), ok)
+    }
+
+    #[test]
+    fn parses_and_decodes_pairs() {
+        assert_eq!(
+            parse_query("?a=1&b=x%20y+z&&c"),
+            vec![
+                ("a".into(), "1".into()),
+                ("b".into(), "x y z".into()),
+                ("c".into(), String::new())
+            ]
+        );
+        assert_eq!(decode("100%"), "100%");
+        assert_eq!(decode("%zz%41"), "%zzA");
+        assert_eq!(decode(&encode("a b&c=é")), "a b&c=é");
+    }
+
+    #[test]
+    fn the_issue_example_is_honoured() {
+        let out = from("?scene=experiment&n=500&alpha_w=0.5&tilt=0.08");
+        assert!(out.messages.is_empty(), "{:?}", out.messages);
+        let p = out.settings.params;
+        assert_eq!((p.n, p.alpha_w, p.tilt), (500, 0.5, 0.08));
+        assert_eq!(out.settings.scene, "experiment");
+    }
+
+    #[test]
+    fn every_param_key_is_accepted() {
+        for key in PARAM_KEYS {
+            let value = SimParams::default().get(key).expect("known");
+            let out = from(&format!("{key}={}", encode(&value)));
+            assert!(out.messages.is_empty(), "{key}: {:?}", out.messages);
+        }
+    }
+
+    #[test]
+    fn bad_values_are_ignored_with_a_message() {
+        let out = from("n=banana&alpha_w=7&tilt=0.08&warp=9&scene=nowhere&seed=-1");
+        let p = out.settings.params;
+        assert_eq!(p.n, SimParams::default().n);
+        assert_eq!(p.alpha_w, SimParams::default().alpha_w);
+        assert_eq!(p.tilt, 0.08, "the good value still applies");
+        let all = out.messages.join("\n");
+        for needle in [
+            "n=banana",
+            "alpha_w=7",
+            "warp=9",
+            "scene=nowhere",
+            "seed=-1",
+        ] {
+            assert!(all.contains(needle), "no message about {needle}: {all}");
+        }
+        assert_eq!(out.messages.len(), 5, "{all}");
+    }
+
+    #[test]
+    fn keys_are_validated_together_not_one_by_one() {
+        // wall_angle = 12 alone is impossible in a 600 mm tall box, with ly = 300 it fits.
+        let out = from("wall_angle=12&ly=300");
+        assert!(out.messages.is_empty(), "{:?}", out.messages);
+        assert_eq!(out.settings.params.wall_angle, 12.0);
+        // Without ly it is dropped, with a message naming it.
+        let out = from("wall_angle=12");
+        assert_eq!(out.settings.params.wall_angle, 0.0);
+        assert!(out.messages[0].contains("wall_angle=12"));
+    }
+
+    #[test]
+    fn a_layout_refusal_drops_the_key_it_names() {
+        let fits = |p: &SimParams, _: u64| {
+            if p.n > 5000 {
+                Err(ParamError::new("n", "too many disks for the box"))
+            } else {
+                Ok(())
+            }
+        };
+        let out = settings_from_query("n=9000&alpha=0.5", &Settings::default(), fits);
+        assert_eq!(out.settings.params.n, 1000);
+        assert_eq!(out.settings.params.alpha, 0.5);
+        assert!(out.messages[0].contains("too many disks"));
+    }
+
+    #[test]
+    fn empty_query_keeps_the_saved_settings() {
+        let saved = Settings {
+            seed: 99,
+            ..Settings::default()
+        };
+        assert_eq!(settings_from_query("", &saved, ok).settings, saved);
+        assert_eq!(settings_from_query("?", &saved, ok).settings, saved);
+    }
+
+    #[test]
+    fn settings_round_trip_through_the_query() {
+        let mut s = Settings {
+            scene: "inclined-walls".into(),
+            params: scene_params("inclined-walls").expect("scene"),
+            ..Settings::default()
+        };
+        s.params.set("alpha_w", "0.55").expect("valid");
+        s.params.set("g_eff", "1000").expect("valid");
+        s.seed = 42;
+        s.overlays.density = true;
+        s.layout = Layout::Three;
+        s.speed.factor = 2.5;
+        s.running = false;
+        s.ab.on = true;
+        s.ab.value = "0.9".into();
+        s.fields.window = 5.0;
+        let q = query_from_settings(&s);
+        assert!(q.starts_with("scene=inclined-walls&seed=42"), "{q}");
+        let back = from(&q);
+        assert!(back.messages.is_empty(), "{q}: {:?}", back.messages);
+        assert_eq!(back.settings, s, "{q}");
+    }
+
+    #[test]
+    fn the_url_follows_changes_but_not_too_often() {
+        let mut f = UrlFollower::default();
+        assert_eq!(f.update("a=1", 0.0).as_deref(), Some("a=1"));
+        assert_eq!(f.update("a=1", 0.1), None, "unchanged");
+        assert_eq!(f.update("a=2", 0.1), None, "too soon");
+        assert_eq!(f.update("a=3", 0.2), None, "too soon");
+        assert_eq!(
+            f.update("a=3", 0.5).as_deref(),
+            Some("a=3"),
+            "the last change lands"
+        );
+    }
+
+    #[test]
+    fn default_settings_make_a_short_query() {
+        assert_eq!(
+            query_from_settings(&Settings::default()),
+            "scene=experiment&seed=1"
+        );
+    }
+}

@@ -1,0 +1,289 @@
+//! The central view: the box(es) to scale with disks, walls, piston and overlays. Single
+//! layout: one pane per simulation with the chosen overlays; three-panel layout: velocity
+//! | temperature | density per simulation (the paper's Fig. 2). A and B sit side by side.
+
+use std::collections::HashMap;
+
+use egui::{Align2, Color32, FontId, Painter, Rect, Ui, vec2};
+
+use super::disks::{disk_mesh, draw_box};
+use super::flow::{Segment, draw_flow, psi_contours};
+use super::maps::{MapKind, MapTexture, colour_bar, draw_map};
+use super::session::Session;
+use super::state::{Layout, Overlays};
+use super::transform::{BoxTransform, extent};
+use super::world::World;
+
+/// Height of a pane's title, points.
+const TITLE_H: f32 = 18.0;
+/// Width of one colour bar with its labels, points.
+const BAR_W: f32 = 58.0;
+/// Gap between panes, points.
+const GAP: f32 = 6.0;
+
+/// What one pane shows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pane {
+    /// Title (after the simulation's letter).
+    pub title: &'static str,
+    /// Layers.
+    pub layers: Overlays,
+}
+
+/// The panes of one simulation for `layout`.
+pub fn panes(layout: Layout, overlays: Overlays) -> Vec<Pane> {
+    match layout {
+        Layout::Single => vec![Pane {
+            title: "",
+            layers: overlays,
+        }],
+        Layout::Three => {
+            let only = |cells, density, temperature| Overlays {
+                disks: overlays.disks && cells,
+                cells,
+                density,
+                temperature,
+            };
+            vec![
+                Pane {
+                    title: "velocity",
+                    layers: only(true, false, false),
+                },
+                Pane {
+                    title: "T/v0²",
+                    layers: only(false, false, true),
+                },
+                Pane {
+                    title: "ν",
+                    layers: only(false, true, false),
+                },
+            ]
+        }
+    }
+}
+
+/// How many columns give `count` panes of aspect `aspect` (width/height, extra width
+/// `extra` points each) the largest scale in `size`.
+pub fn best_columns(count: usize, aspect: f64, extra: f32, size: egui::Vec2) -> usize {
+    let mut best = (1, 0.0);
+    for cols in 1..=count.max(1) {
+        let rows = count.div_ceil(cols);
+        let w = (size.x - GAP * (cols as f32 - 1.0)) / cols as f32 - extra;
+        let h = (size.y - GAP * (rows as f32 - 1.0)) / rows as f32 - TITLE_H;
+        let scale = (f64::from(w.max(1.0)) / aspect).min(f64::from(h.max(1.0)));
+        if scale > best.1 {
+            best = (cols, scale);
+        }
+    }
+    best.0
+}
+
+/// GPU textures of the maps, per (simulation, field).
+pub struct ViewCache {
+    textures: HashMap<(usize, MapKind), MapTexture>,
+    /// ψ contours per simulation, with the snapshot version they belong to.
+    contours: HashMap<usize, (u64, Vec<Segment>)>,
+    /// Screen rectangle of the whole view last frame (for the PNG export).
+    pub rect: Rect,
+}
+
+impl Default for ViewCache {
+    fn default() -> Self {
+        Self {
+            textures: HashMap::new(),
+            contours: HashMap::new(),
+            rect: Rect::NOTHING,
+        }
+    }
+}
+
+/// Draws the view into the rest of `ui`.
+pub fn show(ui: &mut Ui, session: &Session, cache: &mut ViewCache) {
+    let rect = ui.available_rect_before_wrap();
+    ui.allocate_rect(rect, egui::Sense::hover());
+    cache.rect = rect;
+    let s = &session.settings;
+    let worlds: Vec<(&str, &World)> = std::iter::once(("A", &session.a))
+        .chain(session.b.as_ref().map(|b| ("B", b)))
+        .collect();
+    let panes = panes(s.layout, s.overlays);
+    let count = worlds.len() * panes.len();
+    let aspect = BoxTransform::aspect(session.a.sim.geometry());
+    let bars = panes
+        .iter()
+        .map(|p| usize::from(p.layers.density) + usize::from(p.layers.temperature))
+        .max()
+        .unwrap_or(0);
+    let extra = bars as f32 * BAR_W;
+    let cols = best_columns(count, aspect, extra, rect.size());
+    let rows = count.div_ceil(cols);
+    let cell = vec2(
+        (rect.width() - GAP * (cols as f32 - 1.0)) / cols as f32,
+        (rect.height() - GAP * (rows as f32 - 1.0)) / rows as f32,
+    );
+    let mut k = 0;
+    for (wi, (letter, world)) in worlds.iter().enumerate() {
+        for pane in &panes {
+            let (col, row) = (k % cols, k / cols);
+            let min = rect.min + vec2(col as f32 * (cell.x + GAP), row as f32 * (cell.y + GAP));
+            let pane_rect = Rect::from_min_size(min, cell);
+            let title = pane_title(letter, world, session, pane);
+            let job = PaneJob {
+                rect: pane_rect,
+                title: &title,
+                world_index: wi,
+                world,
+                pane,
+                by_speed: s.colour_by_speed,
+                bars_w: extra,
+            };
+            draw_pane(ui, &job, cache);
+            k += 1;
+        }
+    }
+}
+
+/// "A · alpha_w=0.7 · velocity".
+fn pane_title(letter: &str, world: &World, session: &Session, pane: &Pane) -> String {
+    let mut t = letter.to_owned();
+    if session.b.is_some() {
+        let key = &session.settings.ab.key;
+        if let Some(v) = world.sim.params().get(key) {
+            t.push_str(&format!(" · {key}={v}"));
+        }
+    }
+    if !pane.title.is_empty() {
+        t.push_str(" · ");
+        t.push_str(pane.title);
+    }
+    t
+}
+
+/// Everything one pane needs.
+struct PaneJob<'a> {
+    rect: Rect,
+    title: &'a str,
+    world_index: usize,
+    world: &'a World,
+    pane: &'a Pane,
+    by_speed: bool,
+    /// Width kept for colour bars, points (the same in every pane, so that all boxes
+    /// are drawn at the same scale).
+    bars_w: f32,
+}
+
+fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
+    let PaneJob {
+        rect,
+        title,
+        world_index,
+        world,
+        pane,
+        by_speed,
+        bars_w,
+    } = *job;
+    let painter = ui.painter_at(rect);
+    painter.rect_filled(rect, 4.0, Color32::from_gray(14));
+    painter.text(
+        rect.left_top() + vec2(6.0, 2.0),
+        Align2::LEFT_TOP,
+        title,
+        FontId::proportional(13.0),
+        Color32::from_gray(210),
+    );
+    let maps: Vec<MapKind> = [
+        (pane.layers.density, MapKind::Density),
+        (pane.layers.temperature, MapKind::Temperature),
+    ]
+    .into_iter()
+    .filter_map(|(on, k)| on.then_some(k))
+    .collect();
+    let box_rect = Rect::from_min_max(
+        rect.min + vec2(4.0, TITLE_H),
+        rect.max - vec2(4.0 + bars_w, 4.0),
+    );
+    let sim = &world.sim;
+    let t = BoxTransform::fit(box_rect, sim.geometry());
+    let snap = world.measure.snapshot();
+
+    // Maps first; two maps share the box: density left of the middle, temperature right.
+    if let Some(snap) = snap {
+        let mid = t.to_screen(0.5 * sim.geometry().lx, 0.0).x;
+        for (i, &kind) in maps.iter().enumerate() {
+            let tex = cache
+                .textures
+                .entry((world_index, kind))
+                .or_default()
+                .update(ui.ctx(), &format!("map-{world_index}-{kind:?}"), snap, kind);
+            let clip = if maps.len() == 2 {
+                if i == 0 {
+                    Rect::from_min_max(box_rect.min, egui::pos2(mid, box_rect.max.y))
+                } else {
+                    Rect::from_min_max(egui::pos2(mid, box_rect.min.y), box_rect.max)
+                }
+            } else {
+                box_rect
+            };
+            draw_map(&painter.with_clip_rect(clip), tex, &snap.fields, &t);
+            let (x0, x1, y0, y1) = extent(sim.geometry());
+            let shown = t.rect(x0, x1, y0, y1);
+            let bar = Rect::from_min_size(
+                egui::pos2(shown.right() + 6.0 + i as f32 * BAR_W, shown.top()),
+                vec2(BAR_W - 6.0, shown.height().min(260.0)),
+            );
+            colour_bar(&painter, bar, kind, kind.range(&snap.fields));
+        }
+    }
+    draw_box(&painter, sim, &t);
+    if pane.layers.disks {
+        painter.add(disk_mesh(sim, &t, by_speed));
+    }
+    if pane.layers.cells
+        && let Some(snap) = snap
+    {
+        let (version, contours) = cache
+            .contours
+            .entry(world_index)
+            .or_insert_with(|| (snap.version, psi_contours(snap)));
+        if *version != snap.version {
+            *contours = psi_contours(snap);
+            *version = snap.version;
+        }
+        draw_flow(&painter, snap, contours, &t);
+    }
+    if (pane.layers.cells || !maps.is_empty()) && snap.is_none() {
+        note(&painter, box_rect, "collecting samples…");
+    }
+}
+
+fn note(painter: &Painter, rect: Rect, text: &str) {
+    painter.text(
+        rect.center_top() + vec2(0.0, 6.0),
+        Align2::CENTER_TOP,
+        text,
+        FontId::proportional(12.0),
+        Color32::from_gray(170),
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tall_boxes_go_side_by_side_wide_ones_stack() {
+        let size = vec2(1200.0, 700.0);
+        assert_eq!(best_columns(2, 175.0 / 600.0, 0.0, size), 2);
+        assert_eq!(best_columns(6, 175.0 / 600.0, 0.0, size), 6);
+        assert_eq!(best_columns(2, 1440.0 / 600.0, 0.0, size), 1);
+    }
+
+    #[test]
+    fn three_panel_layout_splits_the_fields() {
+        let p = panes(Layout::Three, Overlays::default());
+        assert_eq!(p.len(), 3);
+        assert!(p[0].layers.cells && !p[0].layers.density);
+        assert!(p[1].layers.temperature && !p[1].layers.cells);
+        assert!(p[2].layers.density);
+    }
+}

@@ -1,0 +1,449 @@
+//! `grainbox sweep`: every member of a sweep scene (e.g. `v0-scan`), in parallel with
+//! rayon. Writes `DIR/sweep.csv` (one row per member: parameters and convection
+//! metrics), `DIR/width_vs_v0sq.png` (roll width against v0², one line per g_eff), and
+//! per member `DIR/LABEL/{fields.json,summary.json,*.png}`.
+//!
+//! Member k runs with seed `--seed` + k, so `grainbox run --scene S --member k --seed N`
+//! repeats member k of `grainbox sweep --scene S --seed N` exactly (for batch schedulers).
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::Args;
+use rayon::prelude::*;
+use serde_json::json;
+
+use super::fields_out::{
+    CHAR_H, CHAR_W, convection_json, fields_json, fmt_num, line, put, text, write_pngs,
+};
+use super::run::split_grid;
+use super::{CliError, apply_sets};
+use crate::sim::analysis::{Convection, convection};
+use crate::sim::fields::{DEFAULT_CELL, DEFAULT_DT, FieldConfig, FieldSampler, Fields};
+use crate::sim::{SimParams, Simulation};
+
+/// Flags of `grainbox sweep`.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// Sweep scene whose members to run (see `grainbox scenes`).
+    #[arg(long, default_value = "v0-scan")]
+    pub scene: String,
+    /// Override a parameter of every member, `key=value` (repeatable); `grid=W` sets
+    /// the field cell size, mm.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Base seed; member k uses seed + k.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Simulated time to measure each member for, s (after the warm-up).
+    #[arg(long, default_value_t = 200.0)]
+    pub time: f64,
+    /// Simulated warm-up time of each member, s.
+    #[arg(long, default_value_t = 50.0)]
+    pub warmup: f64,
+    /// Interval of the field snapshots, simulated s.
+    #[arg(long, default_value_t = DEFAULT_DT)]
+    pub fields_dt: f64,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Output directory (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Member `which` (a label, or a 0-based index) of scene `scene`: (index, label, params).
+pub fn member(scene: &str, which: &str) -> Result<(usize, String, SimParams), CliError> {
+    let s = crate::sim::scenes::find(scene).ok_or_else(|| {
+        CliError::BadInput(format!(
+            "--scene {scene}: unknown scene; known scenes: {}",
+            crate::sim::scenes::names()
+        ))
+    })?;
+    if s.members.is_empty() {
+        return Err(CliError::BadInput(format!(
+            "--member {which}: scene {scene} has no members (sweep scenes: {})",
+            sweep_scenes()
+        )));
+    }
+    let found = match which.trim().parse::<usize>() {
+        Ok(k) => s.members.get(k).map(|m| (k, m)),
+        Err(_) => s
+            .members
+            .iter()
+            .enumerate()
+            .find(|(_, m)| m.0 == which.trim()),
+    };
+    let labels: Vec<&str> = s.members.iter().map(|m| m.0.as_str()).collect();
+    let (k, (label, p)) = found.ok_or_else(|| {
+        CliError::BadInput(format!(
+            "--member {which}: no such member of {scene}; use 0..{} or one of {}",
+            s.members.len() - 1,
+            labels.join(", ")
+        ))
+    })?;
+    Ok((k, label.clone(), *p))
+}
+
+fn sweep_scenes() -> String {
+    crate::sim::scenes::all()
+        .iter()
+        .filter(|s| !s.members.is_empty())
+        .map(|s| s.name)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The outcome of one member.
+struct Row {
+    index: usize,
+    label: String,
+    seed: u64,
+    params: SimParams,
+    wall: f64,
+    events: u64,
+    fields: Fields,
+    conv: Convection,
+}
+
+/// Runs one parameter set: warm-up, then fields for `time` s.
+fn measure(
+    params: SimParams,
+    seed: u64,
+    warmup: f64,
+    time: f64,
+    cell: f64,
+    dt: f64,
+) -> Result<(Fields, Convection, f64, u64), CliError> {
+    let mut sim = Simulation::new(params, seed).map_err(|e| CliError::BadInput(e.to_string()))?;
+    let clock = Instant::now();
+    if warmup > 0.0 {
+        sim.advance(warmup);
+    }
+    let mut sampler = FieldSampler::new(
+        &sim,
+        FieldConfig {
+            cell,
+            dt,
+            ..FieldConfig::default()
+        },
+    );
+    let t0 = sim.time();
+    sim.run(t0 + time, u64::MAX, &mut sampler);
+    let fields = sampler.fields();
+    let conv = convection(&fields, sim.geometry());
+    Ok((
+        fields,
+        conv,
+        clock.elapsed().as_secs_f64(),
+        sim.counters().total(),
+    ))
+}
+
+fn check_positive(flag: &str, v: f64, allow_zero: bool) -> Result<(), CliError> {
+    if v.is_finite() && (v > 0.0 || (allow_zero && v == 0.0)) {
+        Ok(())
+    } else {
+        Err(CliError::BadInput(format!(
+            "{flag} {v}: must be a {} number",
+            if allow_zero {
+                "non-negative"
+            } else {
+                "positive"
+            }
+        )))
+    }
+}
+
+/// Runs `grainbox sweep`.
+pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
+    check_positive("--time", args.time, false)?;
+    check_positive("--warmup", args.warmup, true)?;
+    check_positive("--fields-dt", args.fields_dt, false)?;
+    let (grid, sets) = split_grid(&args.sets)?;
+    let cell = grid.unwrap_or(DEFAULT_CELL);
+    let scene = crate::sim::scenes::find(&args.scene).ok_or_else(|| {
+        CliError::BadInput(format!(
+            "--scene {}: unknown scene; known scenes: {}",
+            args.scene,
+            crate::sim::scenes::names()
+        ))
+    })?;
+    if scene.members.is_empty() {
+        return Err(CliError::BadInput(format!(
+            "--scene {}: not a sweep (no members); sweep scenes: {}",
+            args.scene,
+            sweep_scenes()
+        )));
+    }
+    let mut jobs = Vec::new();
+    for (k, (label, p)) in scene.members.iter().enumerate() {
+        jobs.push((k, label.clone(), apply_sets(*p, &sets)?));
+    }
+    if args.jobs == Some(0) {
+        return Err(CliError::BadInput("--jobs 0: must be at least 1".into()));
+    }
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| CliError::Io(format!("cannot create {}: {e}", args.out.display())))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| CliError::Io(format!("cannot start worker threads: {e}")))?;
+    let total = jobs.len();
+    let clock = Instant::now();
+    let results: Vec<Result<Row, CliError>> = pool.install(|| {
+        jobs.into_par_iter()
+            .map(|(index, label, params)| {
+                let seed = args.seed.wrapping_add(index as u64);
+                let (fields, conv, wall, events) =
+                    measure(params, seed, args.warmup, args.time, cell, args.fields_dt)?;
+                let row = Row {
+                    index,
+                    label,
+                    seed,
+                    params,
+                    wall,
+                    events,
+                    fields,
+                    conv,
+                };
+                write_member(&args.out, &args.scene, &row)?;
+                eprintln!(
+                    "grainbox sweep: {} done in {:.0} s wall (cells {}, width {} mm, intensity {} mm/s)",
+                    row.label,
+                    row.wall,
+                    row.conv.cells,
+                    fmt_num(row.conv.cell_width),
+                    fmt_num(row.conv.intensity)
+                );
+                Ok(row)
+            })
+            .collect()
+    });
+    let mut rows = Vec::with_capacity(total);
+    for r in results {
+        rows.push(r?);
+    }
+    rows.sort_by_key(|r| r.index);
+    write_csv(&args.out.join("sweep.csv"), &rows)?;
+    plot_widths(&args.out.join("width_vs_v0sq.png"), &rows)?;
+    eprintln!(
+        "grainbox sweep: {total} members in {:.0} s wall; wrote {}",
+        clock.elapsed().as_secs_f64(),
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn write_member(out: &Path, scene: &str, r: &Row) -> Result<(), CliError> {
+    let dir = out.join(&r.label);
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| CliError::Io(format!("cannot create {}: {e}", dir.display())))?;
+    let summary = json!({
+        "scene": scene,
+        "member": r.label,
+        "index": r.index,
+        "seed": r.seed,
+        "params": r.params.resolved_json(),
+        "wall_time_s": r.wall,
+        "events": r.events,
+        "convection": convection_json(&r.fields, &r.conv),
+    });
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| CliError::Io(e.to_string()))?;
+    std::fs::write(dir.join("summary.json"), text + "\n")?;
+    let text = serde_json::to_string(&fields_json(&r.fields, &r.conv))
+        .map_err(|e| CliError::Io(e.to_string()))?;
+    std::fs::write(dir.join("fields.json"), text + "\n")?;
+    let geom = crate::sim::geometry::BoxGeometry::new(&r.params);
+    write_pngs(&dir, &r.fields, &r.conv, &geom)
+}
+
+fn write_csv(path: &Path, rows: &[Row]) -> Result<(), CliError> {
+    let mut csv = std::io::BufWriter::new(std::fs::File::create(path)?);
+    writeln!(
+        csv,
+        "index,label,seed,n,lx,ly,g_eff,v0_sq,freq,alpha,alpha_w,span,wall_s,cells,side_flow,\
+         cell_width,cell_width_err,cell_width_left,cell_width_right,intensity,intensity_err,\
+         symmetry,side_velocity,side_velocity_err,t_max_over_v0sq,nu_min,nu_max,relative_error"
+    )?;
+    for r in rows {
+        let p = &r.params;
+        let c = &r.conv;
+        let (lo, hi) = r.fields.nu_range();
+        writeln!(
+            csv,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{:.1},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            r.index,
+            r.label,
+            r.seed,
+            p.n,
+            p.lx,
+            p.ly,
+            p.gravity(),
+            p.v0_sq(),
+            p.freq,
+            p.alpha,
+            p.alpha_w,
+            r.fields.span,
+            r.wall,
+            c.cells,
+            c.side_flow.as_str(),
+            c.cell_width,
+            c.cell_width_err,
+            c.cell_width_left,
+            c.cell_width_right,
+            c.intensity,
+            c.intensity_err,
+            c.symmetry,
+            c.side_velocity.0,
+            c.side_velocity.1,
+            r.fields.t_max() / r.fields.v0_sq,
+            lo,
+            hi,
+            r.fields.relative_error()
+        )?;
+    }
+    csv.flush()?;
+    Ok(())
+}
+
+/// A round tick step (1, 2 or 5 × 10^k) giving 3 to 6 ticks up to `max`.
+fn nice_step(max: f64) -> f64 {
+    if !(max.is_finite() && max > 0.0) {
+        return 1.0;
+    }
+    let raw = max / 5.0;
+    let p = 10f64.powf(raw.log10().floor());
+    let m = raw / p;
+    let nice = if m <= 1.0 {
+        1.0
+    } else if m <= 2.0 {
+        2.0
+    } else if m <= 5.0 {
+        5.0
+    } else {
+        10.0
+    };
+    nice * p
+}
+
+/// Line colours of the series.
+const SERIES: [[u8; 3]; 6] = [
+    [230, 80, 60],
+    [60, 150, 230],
+    [90, 200, 90],
+    [230, 190, 50],
+    [190, 90, 220],
+    [240, 240, 240],
+];
+
+/// width_vs_v0sq.png: roll width (mm, ± jackknife error) against v0² (mm²/s²), one line
+/// per g_eff. Members without a significant roll are left out.
+fn plot_widths(path: &Path, rows: &[Row]) -> Result<(), CliError> {
+    let (w, h) = (760u32, 520u32);
+    let (l, r, t, b) = (80.0, 150.0, 40.0, 60.0);
+    let mut img = image::RgbImage::from_pixel(w, h, image::Rgb([20, 20, 24]));
+    let fg = [230, 230, 230];
+    let mut gs: Vec<f64> = rows.iter().map(|r| r.params.gravity()).collect();
+    gs.sort_by(f64::total_cmp);
+    gs.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * b.abs().max(1.0));
+    let pts: Vec<(f64, f64, f64, f64)> = rows
+        .iter()
+        .filter(|r| r.conv.cell_width.is_finite())
+        .map(|r| {
+            (
+                r.params.gravity(),
+                r.params.v0_sq(),
+                r.conv.cell_width,
+                if r.conv.cell_width_err.is_finite() {
+                    r.conv.cell_width_err
+                } else {
+                    0.0
+                },
+            )
+        })
+        .collect();
+    let xraw = rows.iter().map(|r| r.params.v0_sq()).fold(0.0, f64::max) * 1.02;
+    let yraw = pts.iter().map(|p| p.2 + p.3).fold(0.0, f64::max).max(1.0) * 1.02;
+    let (xstep, ystep) = (nice_step(xraw), nice_step(yraw));
+    let (xticks, yticks) = ((xraw / xstep).ceil(), (yraw / ystep).ceil());
+    let (xmax, ymax) = (xticks * xstep, yticks * ystep);
+    let (pw, ph) = (w as f64 - l - r, h as f64 - t - b);
+    let to = |x: f64, y: f64| (l + x / xmax * pw, t + ph - y / ymax * ph);
+    text(
+        &mut img,
+        l as i64,
+        12,
+        "ROLL WIDTH (MM) VS V0^2 (MM2/S2)",
+        fg,
+    );
+    // Axes and ticks.
+    line(&mut img, l, t, l, t + ph, fg);
+    line(&mut img, l, t + ph, l + pw, t + ph, fg);
+    for k in 0..=xticks as usize {
+        let xv = xstep * k as f64;
+        let (px, py) = to(xv, 0.0);
+        line(&mut img, px, py, px, py + 5.0, fg);
+        let s = fmt_num(xv);
+        text(
+            &mut img,
+            px as i64 - (s.len() as u32 * CHAR_W / 2) as i64,
+            (py + 8.0) as i64,
+            &s,
+            fg,
+        );
+    }
+    for k in 0..=yticks as usize {
+        let yv = ystep * k as f64;
+        let (px, py) = to(0.0, yv);
+        line(&mut img, px - 5.0, py, px, py, fg);
+        let s = fmt_num(yv);
+        text(
+            &mut img,
+            (px - 8.0) as i64 - (s.len() as u32 * CHAR_W) as i64,
+            py as i64 - CHAR_H as i64 / 2,
+            &s,
+            fg,
+        );
+    }
+    for (k, &g) in gs.iter().enumerate() {
+        let col = SERIES[k % SERIES.len()];
+        let mut series: Vec<&(f64, f64, f64, f64)> = pts
+            .iter()
+            .filter(|p| (p.0 - g).abs() < 1e-9 * g.abs().max(1.0))
+            .collect();
+        series.sort_by(|a, b| a.1.total_cmp(&b.1));
+        for pair in series.windows(2) {
+            let (a, b) = (to(pair[0].1, pair[0].2), to(pair[1].1, pair[1].2));
+            line(&mut img, a.0, a.1, b.0, b.1, col);
+        }
+        for p in &series {
+            let (px, py) = to(p.1, p.2);
+            let (_, lo) = to(p.1, p.2 - p.3);
+            let (_, hi) = to(p.1, p.2 + p.3);
+            line(&mut img, px, lo, px, hi, col);
+            line(&mut img, px - 3.0, lo, px + 3.0, lo, col);
+            line(&mut img, px - 3.0, hi, px + 3.0, hi, col);
+            for dx in -2..=2 {
+                for dy in -2..=2 {
+                    put(&mut img, px as i64 + dx, py as i64 + dy, col);
+                }
+            }
+        }
+        // Legend.
+        let ly = t as i64 + 10 + k as i64 * (CHAR_H as i64 + 8);
+        let lx = (l + pw + 20.0) as i64;
+        line(
+            &mut img,
+            lx as f64,
+            (ly + 5) as f64,
+            (lx + 20) as f64,
+            (ly + 5) as f64,
+            col,
+        );
+        text(&mut img, lx + 26, ly, &format!("G={}", fmt_num(g)), col);
+    }
+    img.save(path)
+        .map_err(|e| CliError::Io(format!("cannot write {}: {e}", path.display())))
+}

@@ -1,0 +1,339 @@
+//! Correctness of the time-averaged fields (src/sim/fields.rs) and of the convection
+//! analysis on a gas whose answer is known exactly: at equilibrium (everything elastic,
+//! thermal base at T0 = v0²) T is uniform and equal to T0, the mean flow is zero and the
+//! density is barometric, n(y) ∝ exp(−g·y/T0).
+
+use grainbox::sim::analysis::{SideFlow, convection};
+use grainbox::sim::fields::{Averaging, FieldConfig, FieldSampler, FieldSet, Fields, MIN_SAMPLES};
+use grainbox::sim::{SimParams, Simulation, scenes};
+
+/// The `equilibrium` scene, warmed up to its steady state.
+fn equilibrium(seed: u64, warmup: f64) -> Simulation {
+    let p = scenes::find("equilibrium").expect("scene").params;
+    let mut sim = Simulation::new(p, seed).expect("sim");
+    sim.advance(warmup);
+    sim
+}
+
+fn run(sim: &mut Simulation, sampler: &mut FieldSampler, dt: f64) {
+    let t = sim.time() + dt;
+    sim.run(t, u64::MAX, sampler);
+}
+
+/// Mean of z² over valid cells, z = (value − expected)/stderr.
+fn chi2(f: &Fields, value: &[f64], se: &[f64], expected: impl Fn(usize) -> f64) -> (f64, usize) {
+    let mut s = 0.0;
+    let mut n = 0;
+    for c in 0..f.nx * f.ny {
+        if f.valid[c] && se[c] > 0.0 {
+            let z = (value[c] - expected(c)) / se[c];
+            s += z * z;
+            n += 1;
+        }
+    }
+    (s / n as f64, n)
+}
+
+#[test]
+fn equilibrium_is_uniform_barometric_and_still() {
+    let mut sim = equilibrium(11, 40.0);
+    let t0 = sim.params().v0_sq();
+    let g = sim.params().gravity();
+    let mut sampler = FieldSampler::new(&sim, FieldConfig::default());
+    run(&mut sim, &mut sampler, 120.0);
+    let f = sampler.fields();
+    assert!((f.span - 120.0).abs() < 0.02, "span {}", f.span);
+    assert!(f.valid_count() > 900, "valid cells: {}", f.valid_count());
+
+    // T = T0 everywhere, within the stated errors (which must be honest: χ² ≈ 1).
+    let (chi_t, n) = chi2(&f, &f.temperature, &f.stderr_t, |_| t0);
+    assert!(
+        (0.6..1.5).contains(&chi_t),
+        "χ²(T) = {chi_t} over {n} cells"
+    );
+    let (mut tw, mut w) = (0.0, 0.0);
+    for c in 0..f.nx * f.ny {
+        if f.valid[c] {
+            tw += f.number[c] * f.temperature[c];
+            w += f.number[c];
+        }
+    }
+    let t_mean = tw / w;
+    assert!(
+        (t_mean / t0 - 1.0).abs() < 0.01,
+        "mass-weighted T/T0 = {}",
+        t_mean / t0
+    );
+
+    // No mean flow.
+    let (chi_ux, _) = chi2(&f, &f.ux, &f.stderr_ux, |_| 0.0);
+    let (chi_uy, _) = chi2(&f, &f.uy, &f.stderr_uy, |_| 0.0);
+    assert!((0.6..1.5).contains(&chi_ux), "χ²(u_x) = {chi_ux}");
+    assert!((0.6..1.5).contains(&chi_uy), "χ²(u_y) = {chi_uy}");
+
+    // Barometric density: the slope of ln ν(y) (row means) is −g/T0.
+    let (mut sy, mut sl, mut syy, mut syl, mut k) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for iy in 0..f.ny {
+        let row: Vec<f64> = (0..f.nx)
+            .map(|ix| f.nu[f.index(ix, iy)])
+            .filter(|v| v.is_finite())
+            .collect();
+        let mean = row.iter().sum::<f64>() / row.len() as f64;
+        let (y, l) = (f.y[iy], mean.ln());
+        sy += y;
+        sl += l;
+        syy += y * y;
+        syl += y * l;
+        k += 1.0;
+    }
+    let slope = (k * syl - sy * sl) / (k * syy - sy * sy);
+    let expected = -g / t0;
+    assert!(
+        (slope / expected - 1.0).abs() < 0.05,
+        "d ln ν/dy = {slope}, barometric {expected}"
+    );
+    // Total number is conserved by the averaging.
+    let total: f64 = f.number.iter().sum();
+    assert!((total - sim.len() as f64).abs() < 1e-6 * total, "{total}");
+
+    // The analysis sees no convection.
+    let conv = convection(&f, sim.geometry());
+    assert_eq!(conv.cells, 0, "{:?}", conv.roll_centres);
+    assert_eq!(conv.side_flow, SideFlow::None);
+    let (i2, i2_err) = conv.intensity_sq;
+    assert!(i2.abs() < 3.0 * i2_err, "intensity² = {i2} ± {i2_err}");
+    assert!(conv.cell_width.is_nan());
+    // ψ vanishes on the walls and is noise elsewhere: χ²(ψ) ≈ 1.
+    let (chi_psi, _) = chi2(&f, &conv.psi, &conv.stderr_psi, |_| 0.0);
+    assert!((0.3..2.0).contains(&chi_psi), "χ²(ψ) = {chi_psi}");
+}
+
+#[test]
+fn errors_shrink_with_time() {
+    let mut sim = equilibrium(5, 20.0);
+    let mut sampler = FieldSampler::new(&sim, FieldConfig::default());
+    run(&mut sim, &mut sampler, 20.0);
+    let short = sampler.fields();
+    run(&mut sim, &mut sampler, 60.0);
+    let long = sampler.fields();
+    let (e1, e2) = (short.relative_error(), long.relative_error());
+    // Four times the time: half the error (√4), with the noise of the error itself.
+    let ratio = e2 / e1;
+    assert!((0.35..0.7).contains(&ratio), "{e1} → {e2}: ratio {ratio}");
+    let c1 = convection(&short, sim.geometry()).intensity_sq;
+    let c2 = convection(&long, sim.geometry()).intensity_sq;
+    assert!(c2.1 < c1.1, "intensity² {c1:?} → {c2:?}");
+}
+
+#[test]
+fn invalid_cells_are_marked_not_guessed() {
+    // Inclined walls: cells outside the walls have no area; a short run leaves the
+    // dilute top with too few samples.
+    let p = SimParams {
+        wall_angle: 12.0,
+        ly: 300.0,
+        n: 400,
+        ..scenes::find("equilibrium").expect("scene").params
+    };
+    let mut sim = Simulation::new(p, 3).expect("sim");
+    sim.advance(2.0);
+    let mut sampler = FieldSampler::new(&sim, FieldConfig::default());
+    run(&mut sim, &mut sampler, 0.5);
+    let f = sampler.fields();
+    let geom = *sim.geometry();
+    let mut outside = 0;
+    let mut sparse = 0;
+    for iy in 0..f.ny {
+        for ix in 0..f.nx {
+            let c = f.index(ix, iy);
+            let (x, y) = (f.x[ix], f.y[iy]);
+            if x + 0.5 * f.cell < geom.x_left(y - 0.5 * f.cell) {
+                // Wholly outside the left wall.
+                assert_eq!(f.open_area[c], 0.0);
+                assert!(!f.valid[c]);
+                assert!(f.nu[c].is_nan() && f.temperature[c].is_nan());
+                outside += 1;
+            }
+            if f.valid[c] {
+                assert!(f.samples[c] >= MIN_SAMPLES);
+                assert!(f.temperature[c].is_finite() && f.stderr_t[c].is_finite());
+                assert!(f.ux[c].is_finite() && f.stderr_u[c].is_finite());
+            } else {
+                assert!(f.temperature[c].is_nan() && f.ux[c].is_nan() && f.uy[c].is_nan());
+                if f.area[c] > 0.0 {
+                    sparse += 1;
+                    // ν is still a measurement where the cell is open.
+                    assert!(f.nu[c].is_finite());
+                }
+            }
+        }
+    }
+    assert!(outside > 10, "{outside}");
+    assert!(sparse > 10, "{sparse}");
+    // The open area adds up to the box.
+    let open: f64 = f.open_area.iter().sum::<f64>() * f.cell * f.cell;
+    assert!((open - geom.area()).abs() < 1e-6 * geom.area());
+    // Left/right mirror symmetry of the grid.
+    for iy in 0..f.ny {
+        for ix in 0..f.nx {
+            let (a, b) = (f.index(ix, iy), f.index(f.nx - 1 - ix, iy));
+            assert!((f.open_area[a] - f.open_area[b]).abs() < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn window_generation_gaps_and_subsets() {
+    let mut sim = equilibrium(9, 2.0);
+    let config = FieldConfig {
+        averaging: Averaging::Window { seconds: 2.0 },
+        cell: 25.0,
+        ..FieldConfig::default()
+    };
+    let mut window = FieldSampler::new(&sim, config);
+    let mut cumulative = FieldSampler::new(
+        &sim,
+        FieldConfig {
+            want: FieldSet {
+                density: true,
+                velocity: false,
+                temperature: false,
+            },
+            averaging: Averaging::Cumulative,
+            ..config
+        },
+    );
+    assert_eq!(window.config().cell, 25.0);
+    for _ in 0..5 {
+        run(&mut sim, &mut window, 1.3);
+    }
+    let span = window.fields().span;
+    assert!((1.89..=2.001).contains(&span), "window span {span}");
+
+    // Only the density: no velocity sums, T and u NaN, ν measured.
+    run(&mut sim, &mut cumulative, 3.0);
+    let f = cumulative.fields();
+    assert!(f.px.is_empty() && f.batch_py.is_empty());
+    assert!(f.temperature.iter().all(|t| t.is_nan()));
+    assert!(f.nu.iter().any(|v| v.is_finite() && *v > 0.0));
+    assert!((f.span - 3.0).abs() < 0.02, "span {}", f.span);
+    let conv = convection(&f, sim.geometry());
+    assert_eq!(conv.cells, 0);
+
+    // A gap without the sampler is skipped, not counted.
+    sim.advance(5.0);
+    run(&mut sim, &mut cumulative, 1.0);
+    let span = cumulative.fields().span;
+    assert!((span - 4.0).abs() < 0.03, "span after a gap {span}");
+
+    // A parameter change restarts the averages (and the grid follows the box).
+    sim.set("lx", "150").expect("set lx");
+    run(&mut sim, &mut cumulative, 0.5);
+    let f = cumulative.fields();
+    assert!(f.span <= 0.5 + 1e-9, "span after a change {}", f.span);
+    let open: f64 = f.open_area.iter().sum::<f64>() * f.cell * f.cell;
+    assert!((open - sim.geometry().area()).abs() < 1e-6 * open);
+
+    // reset() starts again.
+    cumulative.reset();
+    assert_eq!(cumulative.fields().span, 0.0);
+    run(&mut sim, &mut cumulative, 0.2);
+    assert!((cumulative.fields().span - 0.2).abs() < 0.011);
+}
+
+/// `grainbox run` writes fields.json, the maps and the convection summary; bad `grid`
+/// values and members are refused with exit code 2; `grainbox sweep` writes sweep.csv.
+#[test]
+fn command_line_writes_fields_maps_and_sweeps() {
+    use std::process::Command;
+    let exe = env!("CARGO_BIN_EXE_grainbox");
+    let dir = std::env::temp_dir().join(format!("grainbox-fields-{}", std::process::id()));
+    let out = dir.join("run");
+    let status = Command::new(exe)
+        .args([
+            "run",
+            "--scene",
+            "equilibrium",
+            "--time",
+            "3",
+            "--set",
+            "grid=20",
+        ])
+        .arg("--out")
+        .arg(&out)
+        .status()
+        .expect("run grainbox");
+    assert!(status.success());
+    for file in [
+        "fields.json",
+        "density.png",
+        "temperature.png",
+        "velocity.png",
+    ] {
+        assert!(out.join(file).exists(), "{file} missing");
+    }
+    let read = |p: std::path::PathBuf| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p).expect("read")).expect("json")
+    };
+    let fields = read(out.join("fields.json"));
+    assert_eq!(fields["cell"], 20.0);
+    let ny = fields["ny"].as_u64().expect("ny") as usize;
+    let nx = fields["nx"].as_u64().expect("nx") as usize;
+    for key in [
+        "nu", "ux", "uy", "T", "samples", "stderr_T", "stderr_u", "psi",
+    ] {
+        let rows = fields[key].as_array().expect(key);
+        assert_eq!(rows.len(), ny, "{key}");
+        assert!(
+            rows.iter()
+                .all(|r| r.as_array().is_some_and(|r| r.len() == nx))
+        );
+    }
+    let summary = read(out.join("summary.json"));
+    let conv = &summary["convection"];
+    for key in ["cells", "side_flow", "cell_width", "intensity", "symmetry"] {
+        assert!(conv.get(key).is_some(), "convection.{key} missing");
+    }
+
+    for bad in [
+        vec!["--set", "grid=0"],
+        vec!["--set", "grid=abc"],
+        vec!["--scene", "v0-scan", "--member", "99"],
+        vec!["--scene", "experiment", "--member", "0"],
+    ] {
+        let status = Command::new(exe)
+            .args(["run", "--time", "0.1"])
+            .args(&bad)
+            .arg("--out")
+            .arg(dir.join("bad"))
+            .status()
+            .expect("run grainbox");
+        assert_eq!(status.code(), Some(2), "{bad:?}");
+    }
+
+    // One member by label, then the whole sweep, very short.
+    let status = Command::new(exe)
+        .args(["run", "--scene", "v0-scan", "--member", "g=350_v0sq=100000"])
+        .args(["--time", "0.2", "--out"])
+        .arg(dir.join("member"))
+        .status()
+        .expect("run grainbox");
+    assert!(status.success());
+    let summary = read(dir.join("member").join("summary.json"));
+    assert_eq!(summary["member"], "g=350_v0sq=100000");
+    assert_eq!(summary["seed"], 1 + 7);
+    let sweep = dir.join("sweep");
+    let status = Command::new(exe)
+        .args([
+            "sweep", "--scene", "v0-scan", "--time", "0.2", "--warmup", "0",
+        ])
+        .args(["--jobs", "2", "--out"])
+        .arg(&sweep)
+        .status()
+        .expect("run grainbox");
+    assert!(status.success());
+    let csv = std::fs::read_to_string(sweep.join("sweep.csv")).expect("sweep.csv");
+    assert_eq!(csv.lines().count(), 16, "{csv}");
+    assert!(sweep.join("width_vs_v0sq.png").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
