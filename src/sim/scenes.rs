@@ -33,9 +33,11 @@ pub const V0_SCAN_G: &[f64] = &[150.0, 350.0, 1000.0];
 /// Every built-in scene, in display order.
 pub fn all() -> Vec<Scene> {
     let base = SimParams::default();
+    // The paper's width series: N = 500, 1000, 2000, 4000 for lx = 180 … 1440 mm,
+    // N·σ/lx = 2.78 layers at rest.
     let width = |lx: f64| SimParams {
         lx,
-        n: (2.78 * lx).round() as usize,
+        n: (lx * 1000.0 / 360.0).round() as usize,
         ..base
     };
     let mut scan = scene(

@@ -27,7 +27,9 @@ pub struct Impulses {
 }
 
 /// Something that looks at the gas at its own times (a sampler: series, profiles,
-/// fields). [`Simulation::run`] calls it between events, at exactly the times it asks.
+/// fields). [`Simulation::run`] calls it between events, at exactly the times it asks;
+/// a requested time that is already past (the simulation was advanced without this
+/// sampler) is served at once, at the current time.
 pub trait Sampler {
     /// Global simulation time of the next sample, s (∞ for none).
     fn next_sample_time(&self) -> f64;
