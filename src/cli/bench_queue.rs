@@ -90,6 +90,50 @@ impl TournamentTree {
     }
 }
 
+/// The two operations the hold workload needs from a queue.
+trait Queue {
+    fn min(&self) -> (usize, f64);
+    fn set(&mut self, slot: usize, time: f64);
+}
+
+impl Queue for TournamentTree {
+    fn min(&self) -> (usize, f64) {
+        TournamentTree::min(self)
+    }
+    fn set(&mut self, slot: usize, time: f64) {
+        TournamentTree::set(self, slot, time);
+    }
+}
+
+impl Queue for IndexedHeapCore {
+    fn min(&self) -> (usize, f64) {
+        IndexedHeapCore::min(self)
+    }
+    fn set(&mut self, slot: usize, time: f64) {
+        IndexedHeapCore::set(self, slot, time);
+    }
+}
+
+/// Runs the hold workload on `queue`: millions of holds per second, and the sum of the
+/// popped times (to check that two queues agree).
+fn hold(mut queue: impl Queue, init: &[f64], draws: &[(f64, f64, usize)]) -> (f64, f64) {
+    for (i, &t) in init.iter().enumerate() {
+        queue.set(i, t);
+    }
+    let clock = Instant::now();
+    let mut check = 0.0;
+    for &(a, b, j) in draws {
+        let (i, t) = queue.min();
+        queue.set(i, t - (1.0 - a).ln());
+        queue.set(j, t - (1.0 - b).ln());
+        check += t;
+    }
+    (
+        draws.len() as f64 / clock.elapsed().as_secs_f64() / 1e6,
+        check,
+    )
+}
+
 /// Millions of hold operations per second for (tournament tree, the core's indexed heap)
 /// at `n`.
 pub fn hold_rates(n: usize, ops: usize) -> (f64, f64) {
@@ -99,33 +143,8 @@ pub fn hold_rates(n: usize, ops: usize) -> (f64, f64) {
         .map(|_| (rng.uniform(), rng.uniform(), rng.below(n)))
         .collect();
 
-    let mut tree = TournamentTree::new(n);
-    for (i, &t) in init.iter().enumerate() {
-        tree.set(i, t);
-    }
-    let clock = Instant::now();
-    let mut check = 0.0;
-    for &(a, b, j) in &draws {
-        let (i, t) = tree.min();
-        tree.set(i, t - (1.0 - a).ln());
-        tree.set(j, t - (1.0 - b).ln());
-        check += t;
-    }
-    let tree_rate = ops as f64 / clock.elapsed().as_secs_f64() / 1e6;
-
-    let mut heap = IndexedHeapCore::new(n);
-    for (i, &t) in init.iter().enumerate() {
-        heap.set(i, t);
-    }
-    let clock = Instant::now();
-    let mut check2 = 0.0;
-    for &(a, b, j) in &draws {
-        let (i, t) = heap.min();
-        heap.set(i, t - (1.0 - a).ln());
-        heap.set(j, t - (1.0 - b).ln());
-        check2 += t;
-    }
-    let heap_rate = ops as f64 / clock.elapsed().as_secs_f64() / 1e6;
+    let (tree_rate, check) = hold(TournamentTree::new(n), &init, &draws);
+    let (heap_rate, check2) = hold(IndexedHeapCore::new(n), &init, &draws);
     // Both must have produced the same event sequence.
     assert!(
         (check - check2).abs() <= 1e-9 * check.abs(),
