@@ -5,6 +5,7 @@
 use egui::epaint::{Mesh, Vertex, WHITE_UV};
 use egui::{Align2, Color32, ColorImage, FontId, Painter, Rect, TextureHandle, TextureOptions};
 
+use super::accuracy;
 use super::measure::Snapshot;
 use super::transform::BoxTransform;
 use crate::sim::colormap;
@@ -17,6 +18,11 @@ pub enum MapKind {
     Density,
     /// Temperature T/v0², black → red.
     Temperature,
+    /// Relative standard error of ν per cell, SE(ν)/ν in % (logarithmic scale, see
+    /// [`accuracy::error_colour`]).
+    DensityError,
+    /// Relative standard error of T per cell, SE(T)/T in %.
+    TemperatureError,
 }
 
 impl MapKind {
@@ -25,7 +31,25 @@ impl MapKind {
         match self {
             MapKind::Density => "ν",
             MapKind::Temperature => "T/v0²",
+            MapKind::DensityError => "SE(ν)/ν %",
+            MapKind::TemperatureError => "SE(T)/T %",
         }
+    }
+
+    /// The map of the same field showing its relative standard error (`stderr`) or its
+    /// value.
+    pub fn with_error(self, stderr: bool) -> Self {
+        match (self, stderr) {
+            (MapKind::Density | MapKind::DensityError, false) => MapKind::Density,
+            (MapKind::Density | MapKind::DensityError, true) => MapKind::DensityError,
+            (MapKind::Temperature | MapKind::TemperatureError, false) => MapKind::Temperature,
+            (MapKind::Temperature | MapKind::TemperatureError, true) => MapKind::TemperatureError,
+        }
+    }
+
+    /// Whether the map shows a standard error (else a value).
+    pub fn is_error(self) -> bool {
+        matches!(self, MapKind::DensityError | MapKind::TemperatureError)
     }
 
     /// The mapped value of cell `k` (NaN without data).
@@ -39,15 +63,25 @@ impl MapKind {
                     f64::NAN
                 }
             }
+            // Only where the cell is valid: a few samples give no meaningful error.
+            MapKind::DensityError if f.valid[k] && f.nu[k] > 0.0 => {
+                100.0 * f.stderr_nu[k] / f.nu[k]
+            }
+            MapKind::TemperatureError if f.valid[k] && f.temperature[k] > 0.0 => {
+                100.0 * f.stderr_t[k] / f.temperature[k]
+            }
+            MapKind::DensityError | MapKind::TemperatureError => f64::NAN,
         }
     }
 
     /// The colour range over the valid cells: ν from its lowest to its highest value
-    /// (as in the paper), T/v0² from 0 to its highest.
+    /// (as in the paper), T/v0² from 0 to its highest; the errors on the fixed scale
+    /// [`accuracy::ERROR_SCALE`] (so that maps compare over time).
     pub fn range(self, f: &Fields) -> (f64, f64) {
         match self {
             MapKind::Density => f.nu_range(),
             MapKind::Temperature => (0.0, f.t_max() / f.v0_sq.max(1e-300)),
+            MapKind::DensityError | MapKind::TemperatureError => accuracy::ERROR_SCALE,
         }
     }
 
@@ -56,8 +90,21 @@ impl MapKind {
         let [r, g, b] = match self {
             MapKind::Density => colormap::density(v, lo, hi),
             MapKind::Temperature => colormap::temperature(v, hi),
+            MapKind::DensityError | MapKind::TemperatureError => {
+                return accuracy::error_colour(v);
+            }
         };
         Color32::from_rgb(r, g, b)
+    }
+
+    /// The value at `u` (0 = bottom … 1 = top) up the colour bar of `lo..hi`: linear for
+    /// the values, logarithmic for the errors.
+    pub fn bar_value(self, u: f64, (lo, hi): (f64, f64)) -> f64 {
+        if self.is_error() {
+            accuracy::error_at(u)
+        } else {
+            lo + u * (hi - lo)
+        }
     }
 }
 
@@ -143,7 +190,7 @@ pub fn colour_bar(painter: &Painter, rect: Rect, kind: MapKind, (lo, hi): (f64, 
     for i in 0..=steps {
         let u = i as f32 / steps as f32;
         let y = bar.bottom() - u * bar.height();
-        let c = kind.colour(lo + f64::from(u) * (hi - lo), lo, hi);
+        let c = kind.colour(kind.bar_value(f64::from(u), (lo, hi)), lo, hi);
         let base = mesh.vertices.len() as u32;
         for x in [bar.left(), bar.right()] {
             mesh.vertices.push(Vertex {
@@ -178,9 +225,19 @@ pub fn colour_bar(painter: &Painter, rect: Rect, kind: MapKind, (lo, hi): (f64, 
         egui::pos2(bar.right() + 2.0, bar.bottom()),
         Align2::LEFT_CENTER,
         format_value(lo),
-        font,
+        font.clone(),
         text,
     );
+    if kind.is_error() {
+        // A logarithmic scale needs its middle marked.
+        painter.text(
+            egui::pos2(bar.right() + 2.0, bar.center().y),
+            Align2::LEFT_CENTER,
+            format_value(kind.bar_value(0.5, (lo, hi))),
+            font,
+            text,
+        );
+    }
 }
 
 /// A short number for a colour bar (3 significant digits).

@@ -6,6 +6,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use web_time::{Duration, Instant};
 
+use super::accuracy::Convergence;
 use super::state::FieldSettings;
 use crate::sim::Simulation;
 use crate::sim::analysis::{Convection, convection};
@@ -17,8 +18,11 @@ pub const REFRESH_SECONDS: f64 = 0.25;
 /// Largest share of wall time the recomputations may take: when one takes longer than
 /// this share of [`REFRESH_SECONDS`] (big grids, slow machines), they are spaced out.
 pub const MAX_REFRESH_SHARE: f64 = 0.1;
-/// Simulated time between two field samples, s.
+/// Simulated time between two field samples by default, s ([`FieldSettings::dt`] sets
+/// it).
 pub const SAMPLE_DT: f64 = DEFAULT_DT;
+/// Shortest and longest sampling interval the app accepts, s.
+pub const DT_RANGE: (f64, f64) = (0.001, 1.0);
 /// Most points kept in the intensity history (older ones are thinned out).
 pub const HISTORY_POINTS: usize = 2000;
 
@@ -46,6 +50,7 @@ impl Snapshot {
             "sim_time": self.sim_time,
             "span": self.fields.span,
             "relative_error": self.fields.relative_error(),
+            "converged": finite(Convergence::of(&self.fields).overall()),
             "nx": self.fields.nx,
             "ny": self.fields.ny,
             "cells": c.cells,
@@ -87,7 +92,11 @@ pub struct Measure {
 fn config(s: &FieldSettings) -> FieldConfig {
     FieldConfig {
         cell: s.cell.clamp(1.0, 200.0),
-        dt: SAMPLE_DT,
+        dt: if s.dt.is_finite() {
+            s.dt.clamp(DT_RANGE.0, DT_RANGE.1)
+        } else {
+            SAMPLE_DT
+        },
         averaging: if s.window > 0.0 {
             Averaging::Window { seconds: s.window }
         } else {
@@ -115,6 +124,11 @@ impl Measure {
             version: 0,
             history: Vec::new(),
         }
+    }
+
+    /// The sampler's configuration in force (what the simulation is sampled with).
+    pub fn sampler_config(&self) -> &FieldConfig {
+        self.sampler.config()
     }
 
     /// The sampler, for [`Simulation::run`].

@@ -8,6 +8,7 @@
 //! - Settings persist with eframe's storage; on the web the URL's query string sets the
 //!   initial state and follows the controls ([`url`]).
 
+pub mod accuracy;
 pub mod budget;
 pub mod disks;
 pub mod export;
@@ -29,6 +30,8 @@ pub mod view;
 pub mod web;
 pub mod world;
 
+#[cfg(test)]
+mod accuracy_tests;
 #[cfg(test)]
 mod tests;
 

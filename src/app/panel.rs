@@ -1,8 +1,11 @@
 //! The side panel: scene, run controls, live parameter sliders (every change goes to the
-//! running simulation through [`Session::set`]), view and field settings, export.
+//! running simulation through [`Session::set`]), view and field settings with the
+//! accuracy presets, the standard-error toggle and the target error, export.
 
 use egui::{Color32, ComboBox, RichText, Slider, Ui};
 
+use super::accuracy::{Convergence, Estimate, Preset, TARGET_RANGE, estimate};
+use super::measure::DT_RANGE;
 use super::session::Session;
 use super::state::Layout;
 use crate::sim::params::PARAM_KEYS;
@@ -332,8 +335,22 @@ fn view(ui: &mut Ui, session: &mut Session, ab_value: &mut String) {
 
 fn fields(ui: &mut Ui, session: &mut Session) {
     ui.heading("Fields");
+    presets(ui, session);
     let f = &mut session.settings.fields;
     ui.add(Slider::new(&mut f.cell, 2.0..=50.0).text("map cell (mm)"));
+    let mut ms = 1e3 * f.dt;
+    let (lo, hi) = DT_RANGE;
+    if ui
+        .add(
+            Slider::new(&mut ms, 1e3 * lo..=1e3 * hi)
+                .logarithmic(true)
+                .text("sample every (ms)"),
+        )
+        .on_hover_text("simulated time between two field samples")
+        .changed()
+    {
+        f.dt = ms / 1e3;
+    }
     let mut window = f.window > 0.0;
     ui.horizontal(|ui| {
         ui.selectable_value(&mut window, false, "cumulative");
@@ -351,6 +368,8 @@ fn fields(ui: &mut Ui, session: &mut Session) {
                 .text("window (s)"),
         );
     }
+    accuracy(ui, session);
+    let f = &mut session.settings.fields;
     ui.checkbox(&mut f.plots, "plots");
     if f.plots {
         ui.add(Slider::new(&mut f.cut, 0.0..=1.0).text("cut height (× ly)"));
@@ -361,5 +380,68 @@ fn fields(ui: &mut Ui, session: &mut Session) {
         .clicked()
     {
         session.restart_averages();
+    }
+}
+
+/// The accuracy presets, each with its measured price.
+fn presets(ui: &mut Ui, session: &mut Session) {
+    let s = &mut session.settings;
+    let current = Preset::matching(&s.fields, &s.accuracy);
+    ui.label("Accuracy preset:");
+    for p in Preset::ALL {
+        ui.horizontal(|ui| {
+            let r = ui
+                .selectable_label(current == Some(p), p.label())
+                .on_hover_text(p.describe());
+            ui.label(RichText::new(p.price_text()).small())
+                .on_hover_text(
+                    "measured on the experiment scene (N = 1000): extra wall time per \
+                     simulated second for the sampling, and the maps' error after 10 \
+                     simulated seconds of averaging",
+                );
+            if r.clicked() {
+                p.apply(&mut s.fields, &mut s.accuracy);
+            }
+        });
+    }
+}
+
+/// The standard-error toggle, the target error and the time it needs.
+fn accuracy(ui: &mut Ui, session: &mut Session) {
+    let s = &mut session.settings;
+    ui.checkbox(&mut s.accuracy.stderr, "maps show standard error")
+        .on_hover_text(
+            "the density and temperature maps show each cell's relative standard error \
+             (SE/value, %) instead of its value",
+        );
+    let mut pct = 100.0 * s.accuracy.target;
+    let (lo, hi) = TARGET_RANGE;
+    if ui
+        .add(
+            Slider::new(&mut pct, 100.0 * lo..=100.0 * hi)
+                .logarithmic(true)
+                .text("target error (%)"),
+        )
+        .changed()
+    {
+        s.accuracy.target = pct / 100.0;
+    }
+    let (target, window) = (s.accuracy.target, s.fields.window);
+    let (rate, running) = (session.rates.sim_per_wall, s.running);
+    let worlds = std::iter::once(("A", &session.a)).chain(session.b.as_ref().map(|b| ("B", b)));
+    for (name, w) in worlds {
+        let e = match w.measure.snapshot() {
+            Some(snap) => {
+                let x = Convergence::of(&snap.fields).overall();
+                estimate(snap.fields.span, x, target, window, rate, running)
+            }
+            None => Estimate::Unknown,
+        };
+        let prefix = if session.b.is_some() {
+            format!("{name}: ")
+        } else {
+            String::new()
+        };
+        ui.label(RichText::new(format!("{prefix}{}", e.text(target))).small());
     }
 }

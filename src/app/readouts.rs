@@ -1,8 +1,10 @@
 //! The readouts bar: simulated time, rates, N, mean ν, and the convection analysis with
-//! the averaging time and the maps' statistical error.
+//! the averaging time and how far the maps have converged
+//! ([`super::accuracy::Convergence`]).
 
 use egui::{RichText, Ui};
 
+use super::accuracy::{Convergence, percent};
 use super::session::Session;
 use super::world::World;
 
@@ -49,8 +51,8 @@ pub fn world_readouts(w: &World) -> Vec<(&'static str, String)> {
             ));
             out.push(("averaged", format!("{:.1} s", s.fields.span)));
             out.push((
-                "map error",
-                or_dash(s.fields.relative_error(), |v| format!("{:.1} %", 100.0 * v)),
+                "maps converged to",
+                percent(Convergence::of(&s.fields).overall()),
             ));
         }
         None => out.push(("fields", "collecting…".to_owned())),

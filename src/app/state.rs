@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use super::accuracy::AccuracySettings;
 use crate::sim::{SimParams, scenes};
 
 /// The scene a fresh app starts with.
@@ -145,6 +146,8 @@ pub struct FieldSettings {
     pub cell: f64,
     /// Averaging window, simulated s; 0 means cumulative (default: 0).
     pub window: f64,
+    /// Simulated time between two field samples, s (default: 0.01).
+    pub dt: f64,
     /// Height of the T(x), ν(x) cut, as a fraction of the box height (default: 0.1).
     pub cut: f64,
     /// Whether the plots are shown.
@@ -156,6 +159,7 @@ impl Default for FieldSettings {
         Self {
             cell: 10.0,
             window: 0.0,
+            dt: crate::sim::fields::DEFAULT_DT,
             cut: 0.1,
             plots: true,
         }
@@ -184,6 +188,8 @@ pub struct Settings {
     pub ab: AbConfig,
     /// Fields and plots.
     pub fields: FieldSettings,
+    /// The accuracy view: standard-error maps and the target error.
+    pub accuracy: AccuracySettings,
     /// Colour disks by speed (else plain).
     pub colour_by_speed: bool,
 }
@@ -200,6 +206,7 @@ impl Default for Settings {
             layout: Layout::default(),
             ab: AbConfig::default(),
             fields: FieldSettings::default(),
+            accuracy: AccuracySettings::default(),
             colour_by_speed: false,
         }
     }

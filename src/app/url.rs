@@ -4,9 +4,14 @@
 //! Keys: `scene`, `seed`, every key of [`SimParams::set`], and the view's `overlays`
 //! (`disks,cells,density,temperature` or `none`), `layout` (`single`, `three`), `speed`
 //! (a factor of real time or `max`), `paused` (`1`), `ab` (`key:value` or `off`), `cell`
-//! (map cell, mm) and `window` (averaging window, s; 0 = cumulative). A bad value is
-//! ignored with a message; nothing else is affected.
+//! (map cell, mm), `window` (averaging window, s; 0 = cumulative), `fields_dt` (field
+//! sampling interval, s), `preset` (`quick`, `classroom`, `measurement`: sets `cell`,
+//! `window`, `fields_dt` and `target` at once; those keys, if also given, win whatever
+//! their order), `stderr` (`1`: the maps show standard errors) and `target` (target
+//! error, %). A bad value is ignored with a message; nothing else is affected.
 
+use super::accuracy::{Preset, TARGET_RANGE};
+use super::measure::DT_RANGE;
 use super::state::{DEFAULT_SCENE, Layout, Overlays, Settings, scene_params};
 use crate::sim::params::PARAM_KEYS;
 use crate::sim::{ParamError, SimParams, scenes};
@@ -114,6 +119,14 @@ pub fn settings_from_query(
         }
     }
 
+    // Then the preset: explicit field keys override it, wherever they are.
+    if let Some((_, name)) = pairs.iter().rev().find(|(k, _)| k == "preset") {
+        match Preset::from_name(name.trim()) {
+            Some(p) => p.apply(&mut s.fields, &mut s.accuracy),
+            None => ignore("preset", name, &format!("use {}", preset_names())),
+        }
+    }
+
     // Parameter keys, each parsed on its own.
     let mut sets: Vec<(String, String)> = Vec::new();
     for (key, value) in &pairs {
@@ -174,7 +187,7 @@ pub fn settings_from_query(
 fn apply_view_key(s: &mut Settings, key: &str, value: &str) -> Result<(), String> {
     let v = value.trim();
     match key {
-        "scene" => {}
+        "scene" | "preset" => {}
         "seed" => {
             s.seed = v
                 .parse()
@@ -232,15 +245,43 @@ fn apply_view_key(s: &mut Settings, key: &str, value: &str) -> Result<(), String
             }
             s.fields.window = w;
         }
+        "fields_dt" => {
+            let dt: f64 = v.parse().map_err(|_| format!("'{v}' is not a number"))?;
+            let (lo, hi) = DT_RANGE;
+            if !(lo..=hi).contains(&dt) {
+                return Err(format!("must be in [{lo}, {hi}] s"));
+            }
+            s.fields.dt = dt;
+        }
+        "stderr" => {
+            s.accuracy.stderr = match v {
+                "1" | "true" | "yes" | "" => true,
+                "0" | "false" | "no" => false,
+                _ => return Err("use 1 or 0".into()),
+            }
+        }
+        "target" => {
+            let pct: f64 = v.parse().map_err(|_| format!("'{v}' is not a number"))?;
+            let (lo, hi) = (100.0 * TARGET_RANGE.0, 100.0 * TARGET_RANGE.1);
+            if !(lo..=hi).contains(&pct) {
+                return Err(format!("must be in [{lo}, {hi}] %"));
+            }
+            s.accuracy.target = pct / 100.0;
+        }
         _ => {
             return Err(format!(
                 "unknown key (known: scene, seed, {}, overlays, layout, speed, paused, ab, \
-                 cell, window)",
+                 cell, window, fields_dt, preset, stderr, target)",
                 PARAM_KEYS.join(", ")
             ));
         }
     }
     Ok(())
+}
+
+/// The preset names, for messages ("quick, classroom, measurement").
+fn preset_names() -> String {
+    Preset::ALL.map(Preset::name).join(", ")
 }
 
 /// The query string (without `?`) that reproduces `s`: scene and seed always, then only
@@ -279,11 +320,35 @@ pub fn query_from_settings(s: &Settings) -> String {
     if s.ab.on {
         parts.push(format!("ab={}:{}", encode(&s.ab.key), encode(&s.ab.value)));
     }
-    if s.fields.cell != d.fields.cell {
-        parts.push(format!("cell={}", s.fields.cell));
+    let knobs = |s: &Settings| {
+        (
+            s.fields.cell,
+            s.fields.window,
+            s.fields.dt,
+            s.accuracy.target,
+        )
+    };
+    match Preset::matching(&s.fields, &s.accuracy) {
+        Some(p) if knobs(s) != knobs(&d) => parts.push(format!("preset={}", p.name())),
+        _ => {
+            if s.fields.cell != d.fields.cell {
+                parts.push(format!("cell={}", s.fields.cell));
+            }
+            if s.fields.window != d.fields.window {
+                parts.push(format!("window={}", s.fields.window));
+            }
+            if s.fields.dt != d.fields.dt {
+                parts.push(format!("fields_dt={}", s.fields.dt));
+            }
+            if s.accuracy.target != d.accuracy.target {
+                // Rounded to 1e-6 %, so that 10 % reads "10", not "10.000000000000002".
+                let pct = (1e8 * s.accuracy.target).round() / 1e6;
+                parts.push(format!("target={pct}"));
+            }
+        }
     }
-    if s.fields.window != d.fields.window {
-        parts.push(format!("window={}", s.fields.window));
+    if s.accuracy.stderr {
+        parts.push("stderr=1".to_owned());
     }
     parts.join("&")
 }
@@ -458,6 +523,61 @@ mod tests {
             Some("a=3"),
             "the last change lands"
         );
+    }
+
+    #[test]
+    fn accuracy_keys_round_trip() {
+        let out = from("preset=classroom&stderr=1");
+        assert!(out.messages.is_empty(), "{:?}", out.messages);
+        let s = &out.settings;
+        assert!(s.accuracy.stderr);
+        assert_eq!(
+            Preset::matching(&s.fields, &s.accuracy),
+            Some(Preset::Classroom)
+        );
+        let q = query_from_settings(s);
+        assert!(
+            q.contains("preset=classroom") && q.contains("stderr=1"),
+            "{q}"
+        );
+        assert!(!q.contains("cell="), "the preset stands for its knobs: {q}");
+        assert_eq!(from(&q).settings, *s);
+
+        // A knob given besides the preset wins, before or after it.
+        for q in ["cell=15&preset=quick", "preset=quick&cell=15"] {
+            let s = from(q).settings;
+            assert_eq!(s.fields.cell, 15.0, "{q}");
+            assert_eq!(s.fields.window, Preset::QuickLook.knobs().window, "{q}");
+            let back = query_from_settings(&s);
+            assert_eq!(from(&back).settings, s, "{back}");
+        }
+
+        let mut s = Settings::default();
+        s.fields.dt = 0.005;
+        s.accuracy.target = 0.015;
+        let q = query_from_settings(&s);
+        assert!(
+            q.contains("fields_dt=0.005") && q.contains("target=1.5"),
+            "{q}"
+        );
+        assert_eq!(from(&q).settings, s);
+    }
+
+    #[test]
+    fn bad_accuracy_values_are_ignored_with_a_message() {
+        let out = from("preset=perfect&stderr=maybe&target=0&fields_dt=5&cell=12");
+        let d = Settings::default();
+        assert_eq!(out.settings.fields.dt, d.fields.dt);
+        assert_eq!(out.settings.accuracy, d.accuracy);
+        assert_eq!(
+            out.settings.fields.cell, 12.0,
+            "the good value still applies"
+        );
+        let all = out.messages.join("\n");
+        for needle in ["preset=perfect", "stderr=maybe", "target=0", "fields_dt=5"] {
+            assert!(all.contains(needle), "no message about {needle}: {all}");
+        }
+        assert_eq!(out.messages.len(), 4, "{all}");
     }
 
     #[test]

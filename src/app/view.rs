@@ -85,6 +85,8 @@ pub struct ViewCache {
     contours: HashMap<usize, (u64, Vec<Segment>)>,
     /// Screen rectangle of the whole view last frame (for the PNG export).
     pub rect: Rect,
+    /// The maps drawn last frame, as (simulation index, kind) (for tests).
+    pub drawn: Vec<(usize, MapKind)>,
 }
 
 impl Default for ViewCache {
@@ -93,6 +95,7 @@ impl Default for ViewCache {
             textures: HashMap::new(),
             contours: HashMap::new(),
             rect: Rect::NOTHING,
+            drawn: Vec::new(),
         }
     }
 }
@@ -102,6 +105,7 @@ pub fn show(ui: &mut Ui, session: &Session, cache: &mut ViewCache) {
     let rect = ui.available_rect_before_wrap();
     ui.allocate_rect(rect, egui::Sense::hover());
     cache.rect = rect;
+    cache.drawn.clear();
     let s = &session.settings;
     let worlds: Vec<(&str, &World)> = std::iter::once(("A", &session.a))
         .chain(session.b.as_ref().map(|b| ("B", b)))
@@ -135,6 +139,7 @@ pub fn show(ui: &mut Ui, session: &Session, cache: &mut ViewCache) {
                 world,
                 pane,
                 by_speed: s.colour_by_speed,
+                stderr: s.accuracy.stderr,
                 bars_w: extra,
             };
             draw_pane(ui, &job, cache);
@@ -156,6 +161,9 @@ fn pane_title(letter: &str, world: &World, session: &Session, pane: &Pane) -> St
         t.push_str(" · ");
         t.push_str(pane.title);
     }
+    if session.settings.accuracy.stderr && (pane.layers.density || pane.layers.temperature) {
+        t.push_str(" · standard error");
+    }
     t
 }
 
@@ -167,6 +175,8 @@ struct PaneJob<'a> {
     world: &'a World,
     pane: &'a Pane,
     by_speed: bool,
+    /// Show the maps' relative standard errors instead of their values.
+    stderr: bool,
     /// Width kept for colour bars, points (the same in every pane, so that all boxes
     /// are drawn at the same scale).
     bars_w: f32,
@@ -180,6 +190,7 @@ fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
         world,
         pane,
         by_speed,
+        stderr,
         bars_w,
     } = *job;
     let painter = ui.painter_at(rect);
@@ -196,7 +207,7 @@ fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
         (pane.layers.temperature, MapKind::Temperature),
     ]
     .into_iter()
-    .filter_map(|(on, k)| on.then_some(k))
+    .filter_map(|(on, k)| on.then_some(k.with_error(stderr)))
     .collect();
     let box_rect = Rect::from_min_max(
         rect.min + vec2(4.0, TITLE_H),
@@ -225,6 +236,7 @@ fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
                 box_rect
             };
             draw_map(&painter.with_clip_rect(clip), tex, &snap.fields, &t);
+            cache.drawn.push((world_index, kind));
             let (x0, x1, y0, y1) = extent(sim.geometry());
             let shown = t.rect(x0, x1, y0, y1);
             let bar = Rect::from_min_size(

@@ -1,0 +1,265 @@
+//! Whole-app tests of the accuracy controls (standard-error maps, the convergence readout,
+//! the estimate, the presets and their URL keys), with egui_kittest: headless, no GPU,
+//! N = 200 and the simulation paused (advanced by hand), so that each takes well under a
+//! second. Also the ignored measurement behind the presets' prices.
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+
+use super::GrainboxApp;
+use super::accuracy::{Convergence, Preset};
+use super::maps::MapKind;
+use super::readouts::world_readouts;
+use super::state::Settings;
+use crate::sim::fields::Averaging;
+
+fn small_paused() -> Settings {
+    let mut s = Settings::default();
+    s.params.n = 200;
+    s.running = false;
+    s
+}
+
+fn harness(query: &str, saved: Settings) -> Harness<'static, GrainboxApp> {
+    let query = query.to_owned();
+    Harness::builder()
+        .with_size(egui::vec2(1400.0, 900.0))
+        .build_eframe(move |_cc| GrainboxApp::from_query(&query, saved))
+}
+
+/// Advances A (and B) to simulated time `t` and refreshes the maps, as running would.
+fn advance(h: &mut Harness<'static, GrainboxApp>, t: f64) {
+    {
+        let app = h.state();
+        let mut s = app.session();
+        s.a.advance_to(t);
+        if let Some(b) = &mut s.b {
+            b.advance_to(t);
+        }
+        s.refresh_measurements(true);
+    }
+    h.run_steps(2);
+}
+
+/// The "maps converged to" value the readouts bar shows for A, after checking that it
+/// is on screen: a fraction.
+fn shown_convergence(h: &Harness<'static, GrainboxApp>) -> f64 {
+    let text = {
+        let app = h.state();
+        let s = app.session();
+        world_readouts(&s.a)
+            .into_iter()
+            .find(|(label, _)| *label == "maps converged to")
+            .map(|(_, value)| value)
+            .expect("a convergence readout")
+    };
+    h.get_by_label("maps converged to");
+    h.get_by_label(&text);
+    let number = text.trim_start_matches('±').trim_end_matches('%').trim();
+    number.parse::<f64>().expect("a number") / 100.0
+}
+
+#[test]
+fn the_stderr_toggle_switches_what_the_maps_show() {
+    let mut s = small_paused();
+    s.overlays.density = true;
+    s.overlays.temperature = true;
+    let mut h = harness("", s);
+    h.run_steps(2);
+    advance(&mut h, 3.0);
+    let drawn = h.state().view.drawn.clone();
+    assert_eq!(
+        drawn,
+        vec![(0, MapKind::Density), (0, MapKind::Temperature)]
+    );
+
+    h.get_by_label("maps show standard error").click_accesskit();
+    h.run_steps(2);
+    let app = h.state();
+    assert!(app.session().settings.accuracy.stderr);
+    assert_eq!(
+        app.view.drawn,
+        vec![(0, MapKind::DensityError), (0, MapKind::TemperatureError)]
+    );
+    // The error maps have data: some valid cells are coloured, not grey.
+    let s = app.session();
+    let f = &s.a.measure.snapshot().expect("maps").fields;
+    for kind in [MapKind::DensityError, MapKind::TemperatureError] {
+        let shown = (0..f.valid.len())
+            .filter(|&k| kind.value(f, k).is_finite())
+            .count();
+        assert!(shown > 10, "{kind:?}: {shown} cells with an error");
+        let image = super::maps::map_image(f, kind);
+        assert_ne!(image, super::maps::map_image(f, kind.with_error(false)));
+    }
+    assert!(super::url::query_from_settings(&s.settings).contains("stderr=1"));
+}
+
+#[test]
+fn the_converged_readout_falls_as_the_averages_grow() {
+    let mut h = harness("", small_paused());
+    h.run_steps(2);
+    advance(&mut h, 3.0);
+    let early = shown_convergence(&h);
+    // Paused: the estimate names no wall time.
+    h.get_by_label_contains("simulated, wall time unknown (paused)");
+    advance(&mut h, 12.0);
+    let late = shown_convergence(&h);
+    assert!(
+        early.is_finite() && late < 0.8 * early,
+        "error {early} after 3 s, {late} after 12 s"
+    );
+    // And it is what the maps' errors say.
+    let app = h.state();
+    let s = app.session();
+    let x = Convergence::of(&s.a.measure.snapshot().expect("maps").fields).overall();
+    // The readout rounds to 0.1 % below 10 %, to 1 % above.
+    assert!((x - late).abs() <= 0.005 + 1e-9, "{x} vs {late}");
+}
+
+#[test]
+fn picking_a_preset_reaches_the_sampler() {
+    let mut h = harness("", small_paused());
+    h.run_steps(2);
+    h.get_by_label("quick look").click_accesskit();
+    h.run_steps(2);
+    {
+        let app = h.state();
+        let s = app.session();
+        let k = Preset::QuickLook.knobs();
+        assert_eq!(s.settings.fields.cell, k.cell);
+        assert_eq!(s.settings.accuracy.target, k.target);
+        let c = s.a.measure.sampler_config();
+        assert_eq!(c.dt, k.dt);
+        assert_eq!(c.cell, k.cell);
+        assert_eq!(c.averaging, Averaging::Window { seconds: k.window });
+        assert!(super::url::query_from_settings(&s.settings).contains("preset=quick"));
+    }
+    // Its price is shown next to it.
+    let price = Preset::QuickLook.price_text();
+    assert!(h.query_all_by_label(&price).count() >= 1, "no '{price}'");
+    h.get_by_label("measurement").click_accesskit();
+    h.run_steps(2);
+    let app = h.state();
+    let s = app.session();
+    let c = s.a.measure.sampler_config();
+    assert_eq!(c.dt, Preset::Measurement.knobs().dt);
+    assert_eq!(c.averaging, Averaging::Cumulative);
+}
+
+#[test]
+fn accuracy_url_keys_apply_and_bad_ones_are_shown() {
+    let mut h = harness(
+        "?preset=classroom&stderr=1&target=banana&fields_dt=-1&n=200&paused=1",
+        Settings::default(),
+    );
+    h.run_steps(2);
+    h.get_by_label_contains("target=banana");
+    h.get_by_label_contains("fields_dt=-1");
+    let app = h.state();
+    let s = app.session();
+    assert!(s.settings.accuracy.stderr);
+    assert_eq!(
+        Preset::matching(&s.settings.fields, &s.settings.accuracy),
+        Some(Preset::Classroom)
+    );
+    assert_eq!(
+        s.a.measure.sampler_config().dt,
+        Preset::Classroom.knobs().dt
+    );
+    let q = super::url::query_from_settings(&s.settings);
+    assert!(q.contains("preset=classroom&stderr=1"), "{q}");
+}
+
+#[test]
+fn ab_mode_shows_both_estimates() {
+    let mut h = harness("?ab=alpha_w:1&paused=1&n=200", Settings::default());
+    h.run_steps(2);
+    advance(&mut h, 3.0);
+    h.get_by_label_contains("A: ±2.0 %");
+    h.get_by_label_contains("B: ±2.0 %");
+    assert_eq!(h.get_all_by_label("maps converged to").count(), 2);
+}
+
+/// The presets' prices ([`Preset::price`]): on the `experiment` scene (N = 1000), 20 s of
+/// warm-up without sampling, then 10 simulated s without a sampler and with each preset's,
+/// interleaved, 5 rounds per seed, 3 seeds (the errors from the first
+/// round, which then runs on to 60 s). Prints the overhead per run and the error
+/// after 10 s. A measurement, not a check:
+///
+///   CARGO_PROFILE_DEV_OPT_LEVEL=3 cargo test --lib preset_prices -- --ignored --nocapture
+#[test]
+#[ignore = "timing: run with --ignored --nocapture (optimised)"]
+fn preset_prices() {
+    use super::measure::Measure;
+    use crate::sim::{NoSampler, Simulation, scenes};
+    use web_time::Instant;
+    let params = scenes::find("experiment").expect("scene").params;
+    let mut overhead: Vec<Vec<f64>> = vec![Vec::new(); Preset::ALL.len()];
+    let mut error: Vec<Vec<f64>> = vec![Vec::new(); Preset::ALL.len()];
+    let mut error_60: Vec<Vec<f64>> = vec![Vec::new(); Preset::ALL.len()];
+    for seed in 1..=3 {
+        let mut warm = Simulation::new(params, seed).expect("runs");
+        warm.advance(20.0);
+        let t_end = warm.time() + 10.0;
+        for round in 0..5 {
+            let mut bare = warm.clone();
+            let t0 = Instant::now();
+            bare.run(t_end, u64::MAX, &mut NoSampler);
+            let wall_bare = t0.elapsed().as_secs_f64();
+            for (i, p) in Preset::ALL.into_iter().enumerate() {
+                let mut fields = Settings::default().fields;
+                let mut acc = Settings::default().accuracy;
+                p.apply(&mut fields, &mut acc);
+                let mut sim = warm.clone();
+                let mut m = Measure::new(&sim, &fields);
+                let t0 = Instant::now();
+                sim.run(t_end, u64::MAX, m.sampler_mut());
+                let wall = t0.elapsed().as_secs_f64();
+                let x = Convergence::of(&m.sampler_mut().fields()).overall();
+                overhead[i].push(wall / wall_bare - 1.0);
+                if round == 0 {
+                    error[i].push(x);
+                    sim.run(t_end + 50.0, u64::MAX, m.sampler_mut());
+                    let x60 = Convergence::of(&m.sampler_mut().fields()).overall();
+                    println!(
+                        "seed {seed} {:>11}: converged to {:.2} % after 60 s",
+                        p.name(),
+                        100.0 * x60
+                    );
+                    error_60[i].push(x60);
+                }
+                println!(
+                    "seed {seed} round {round} {:>11}: bare {wall_bare:.3} s, with sampling \
+                     {wall:.3} s ({:+.1} %), converged to {:.2} %",
+                    p.name(),
+                    100.0 * (wall / wall_bare - 1.0),
+                    100.0 * x
+                );
+            }
+        }
+    }
+    let summary = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        (v[v.len() / 2], v[0], v[v.len() - 1])
+    };
+    for (i, p) in Preset::ALL.into_iter().enumerate() {
+        let (om, olo, ohi) = summary(&mut overhead[i]);
+        let (em, elo, ehi) = summary(&mut error[i]);
+        let (e6, e6lo, e6hi) = summary(&mut error_60[i]);
+        println!(
+            "{:>11}: overhead median {:+.1} % ({:+.1} … {:+.1} %), error after 10 s median \
+             {:.2} % ({:.2} … {:.2} %), after 60 s {:.2} % ({:.2} … {:.2} %)",
+            p.name(),
+            100.0 * om,
+            100.0 * olo,
+            100.0 * ohi,
+            100.0 * em,
+            100.0 * elo,
+            100.0 * ehi,
+            100.0 * e6,
+            100.0 * e6lo,
+            100.0 * e6hi
+        );
+    }
+}
