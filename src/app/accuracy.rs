@@ -69,7 +69,7 @@ pub struct Convergence {
 /// at or below it hold at least half the total weight (∞ when empty or weightless).
 fn weighted_median(mut v: Vec<(f64, f64)>) -> f64 {
     let total: f64 = v.iter().map(|p| p.1).sum();
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return f64::INFINITY;
     }
     v.sort_by(|a, b| a.0.total_cmp(&b.0));
