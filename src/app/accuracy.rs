@@ -417,6 +417,22 @@ impl Preset {
         }
     }
 
+    /// How its price was measured, with the spread (the price label's hover text).
+    pub fn price_details(self) -> String {
+        let p = self.price();
+        let pc = |x: f64| format!("{:+.0} %", 100.0 * x);
+        format!(
+            "Measured on the experiment scene (N = 1000) after 20 s of warm-up. Time: wall \
+             time the field sampling adds per simulated second, median of 15 runs \
+             ({} … {}: the machine was shared). Error: \"maps converged to\" after 10 s \
+             of averaging (3 seeds: {} … {}) and after 60 s.",
+            pc(p.overhead_spread.0),
+            pc(p.overhead_spread.1),
+            percent(p.error_spread.0),
+            percent(p.error_spread.1)
+        )
+    }
+
     /// Its price in a few words: "+3 % time, ±9 % after 10 s, ±8 % after 60 s".
     pub fn price_text(self) -> String {
         let p = self.price();

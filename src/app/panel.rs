@@ -394,11 +394,7 @@ fn presets(ui: &mut Ui, session: &mut Session) {
                 .selectable_label(current == Some(p), p.label())
                 .on_hover_text(p.describe());
             ui.label(RichText::new(p.price_text()).small())
-                .on_hover_text(
-                    "measured on the experiment scene (N = 1000): extra wall time per \
-                     simulated second for the sampling, and the maps' error after 10 \
-                     simulated seconds of averaging",
-                );
+                .on_hover_text(p.price_details());
             if r.clicked() {
                 p.apply(&mut s.fields, &mut s.accuracy);
             }
@@ -427,6 +423,7 @@ fn accuracy(ui: &mut Ui, session: &mut Session) {
         s.accuracy.target = pct / 100.0;
     }
     let (target, window) = (s.accuracy.target, s.fields.window);
+    // A's measured rate serves B too: both step to the same targets.
     let (rate, running) = (session.rates.sim_per_wall, s.running);
     let worlds = std::iter::once(("A", &session.a)).chain(session.b.as_ref().map(|b| ("B", b)));
     for (name, w) in worlds {
