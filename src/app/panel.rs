@@ -410,6 +410,10 @@ fn accuracy(ui: &mut Ui, session: &mut Session) {
             "the density and temperature maps show each cell's relative standard error \
              (SE/value, %) instead of its value",
         );
+    let maps_off = !(s.overlays.density || s.overlays.temperature) && s.layout == Layout::Single;
+    if s.accuracy.stderr && maps_off {
+        ui.label(RichText::new("(turn on density ν or temperature T under View)").small());
+    }
     let mut pct = 100.0 * s.accuracy.target;
     let (lo, hi) = TARGET_RANGE;
     if ui
