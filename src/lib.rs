@@ -8,12 +8,15 @@
 //! - Temperature is per degree of freedom and mass-free: T = ⟨|v − u|²⟩ / 2 (mm²/s²).
 //!
 //! [`sim`] is the simulation core: plain f64, seeded, no UI or web crates, the same on
-//! native and wasm32. [`app`] is the egui app on top of it.
+//! native and wasm32. [`app`] is the egui app on top of it. On native builds, [`cli`] is
+//! the command line and `snapshot` renders the app headless (tests, `grainbox snapshot`).
 
 pub mod app;
 pub mod sim;
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod snapshot;
 
 pub use app::GrainboxApp;

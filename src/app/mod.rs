@@ -149,6 +149,16 @@ impl eframe::App for GrainboxApp {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.show(ui);
+    }
+}
+
+impl GrainboxApp {
+    /// Draws one frame of the whole app into `ui` (the root): steps the simulations,
+    /// then the readouts bar, the side panel, the plots and the view. This is all that
+    /// [`eframe::App::ui`] does, so headless renderers (the snapshot tests,
+    /// `grainbox snapshot`) call it to draw exactly what the window shows.
+    pub fn show(&mut self, ui: &mut egui::Ui) {
         let started = Instant::now();
         let ctx = ui.ctx().clone();
         let shared = self.session.clone();

@@ -3,7 +3,7 @@
 
 use egui::{RichText, Ui};
 
-use super::session::Session;
+use super::session::{Rates, Session};
 use super::world::World;
 
 /// A count with a k/M suffix.
@@ -58,6 +58,21 @@ pub fn world_readouts(w: &World) -> Vec<(&'static str, String)> {
     out
 }
 
+/// The readouts measured against the wall clock, as (label, value) pairs; with `hide`,
+/// every value is a dash (for renderings that must not depend on the machine).
+pub fn wall_clock_readouts(r: &Rates, hide: bool) -> Vec<(&'static str, String)> {
+    let behind = if r.behind { " (behind)" } else { "" };
+    let out = [
+        ("events/s", si(r.events_per_s)),
+        ("sim s / wall s", format!("{:.3}{behind}", r.sim_per_wall)),
+        ("fps", format!("{:.0}", r.fps)),
+        ("frame", format!("{:.1} ms", r.frame_cpu_ms)),
+    ];
+    out.into_iter()
+        .map(|(label, value)| (label, if hide { "–".to_owned() } else { value }))
+        .collect()
+}
+
 /// The bar.
 pub fn show(ui: &mut Ui, session: &Session) {
     let r = &session.rates;
@@ -77,15 +92,9 @@ pub fn show(ui: &mut Ui, session: &Session) {
             }
             ui.separator();
         }
-        item(ui, "events/s", &si(r.events_per_s));
-        let behind = if r.behind { " (behind)" } else { "" };
-        item(
-            ui,
-            "sim s / wall s",
-            &format!("{:.3}{behind}", r.sim_per_wall),
-        );
-        item(ui, "fps", &format!("{:.0}", r.fps));
-        item(ui, "frame", &format!("{:.1} ms", r.frame_cpu_ms));
+        for (label, value) in wall_clock_readouts(r, session.hide_wall_clock) {
+            item(ui, label, &value);
+        }
         if !session.settings.running {
             ui.label(RichText::new("paused").strong());
         }

@@ -58,6 +58,10 @@ pub struct Session {
     pub error: Option<ParamError>,
     /// Measured rates.
     pub rates: Rates,
+    /// Hide what depends on the wall clock (events/s, sim s / wall s, fps, frame time):
+    /// the readouts show "–" instead, so that a rendering depends on the simulation
+    /// only. Set by the headless snapshots; off in the app.
+    pub hide_wall_clock: bool,
     stepper: Stepper,
     last_frame: Option<f64>,
     window: RateWindow,
@@ -90,6 +94,7 @@ impl Session {
             notices,
             error: None,
             rates: Rates::default(),
+            hide_wall_clock: false,
             stepper: Stepper::default(),
             last_frame: None,
             window: RateWindow::default(),

@@ -1,4 +1,4 @@
-//! The native command line: `grainbox run`, `scenes`, `bench`.
+//! The native command line: `grainbox run`, `scenes`, `bench`, `sweep`, `snapshot`.
 //!
 //! Errors in flags and values print a message that names the flag or key and exit with
 //! code 2.
@@ -9,6 +9,7 @@ mod fields_out;
 mod run;
 mod samplers;
 mod scenes;
+mod snapshot;
 mod sweep;
 
 use std::process::ExitCode;
@@ -36,6 +37,8 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Runs every member of a sweep scene (e.g. `v0-scan`) in parallel; writes sweep.csv.
     Sweep(sweep::SweepArgs),
+    /// Renders the app or one of its views headless to a PNG (wgpu; software GPU works).
+    Snapshot(snapshot::SnapshotArgs),
 }
 
 /// Runs the command line with `std::env::args()`.
@@ -56,6 +59,7 @@ pub fn main() -> ExitCode {
         }
         Command::Bench(args) => bench::bench(&args),
         Command::Sweep(args) => sweep::sweep(&args),
+        Command::Snapshot(args) => snapshot::snapshot(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

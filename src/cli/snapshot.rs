@@ -1,0 +1,120 @@
+//! `grainbox snapshot`: renders the app or one of its views headless to a PNG, through the
+//! same renderer as the snapshot tests ([`crate::snapshot::render`]).
+
+use std::path::PathBuf;
+
+use clap::Args;
+use clap::builder::PossibleValuesParser;
+
+use super::{CliError, resolve_params};
+use crate::snapshot::{Backend, DEFAULT_TIME, Shot, View, render};
+
+/// Flags of `grainbox snapshot`.
+#[derive(Args, Debug)]
+pub struct SnapshotArgs {
+    /// Built-in scene to start from (see `grainbox scenes`).
+    #[arg(long, default_value = "experiment")]
+    pub scene: String,
+    /// Override a parameter, `key=value` (repeatable), e.g. `--set alpha_w=0.5`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Seed of the simulation's random stream.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Simulated time to run from t = 0 before the picture, s.
+    #[arg(long, default_value_t = DEFAULT_TIME)]
+    pub time: f64,
+    /// What to show: the whole app, one view with its colour bar, the three panels of
+    /// the paper's Fig. 2, or the side panel.
+    #[arg(long, value_parser = PossibleValuesParser::new(View::NAMES))]
+    pub view: String,
+    /// Picture size in pixels, WIDTHxHEIGHT (default: 1200x800 for app, 900x420 for
+    /// fig2, 360x780 for panel, 600x400 otherwise).
+    #[arg(long, value_name = "WxH")]
+    pub size: Option<String>,
+    /// Colour theme.
+    #[arg(long, default_value = "dark", value_parser = PossibleValuesParser::new(["dark", "light"]))]
+    pub theme: String,
+    /// wgpu backend: auto (Vulkan, else GL; software adapters first), gl or vulkan.
+    #[arg(long, default_value = "auto", value_parser = PossibleValuesParser::new(Backend::NAMES))]
+    pub backend: String,
+    /// Output file (.png).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Parses `WIDTHxHEIGHT` (e.g. `600x400`), pixels.
+pub fn parse_size(text: &str) -> Result<[u32; 2], CliError> {
+    let bad = || {
+        CliError::BadInput(format!(
+            "--size {text}: expected WIDTHxHEIGHT in pixels, e.g. --size 600x400"
+        ))
+    };
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    if w == 0 || h == 0 {
+        return Err(bad());
+    }
+    Ok([w, h])
+}
+
+/// The shot the flags ask for.
+pub fn shot(args: &SnapshotArgs) -> Result<Shot, CliError> {
+    let bad = |flag: &str, e: String| CliError::BadInput(format!("{flag}: {e}"));
+    let view = View::from_name(&args.view)
+        .ok_or_else(|| bad("--view", format!("unknown view '{}'", args.view)))?;
+    let params = resolve_params(&args.scene, &args.sets)?;
+    let mut shot = Shot::new(&args.scene, view).map_err(|e| bad("--scene", e))?;
+    shot.params = params;
+    shot.seed = args.seed;
+    shot.time = args.time;
+    if let Some(size) = &args.size {
+        shot.size = parse_size(size)?;
+    }
+    shot.theme = match args.theme.as_str() {
+        "light" => egui::Theme::Light,
+        _ => egui::Theme::Dark,
+    };
+    if !(args.time.is_finite() && args.time >= 0.0) {
+        return Err(bad("--time", format!("{}: must be a number ≥ 0 (s)", args.time)));
+    }
+    shot.check().map_err(CliError::BadInput)?;
+    let png = args
+        .out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if !png {
+        return Err(bad(
+            "--out",
+            format!("{}: the file name must end in .png", args.out.display()),
+        ));
+    }
+    Ok(shot)
+}
+
+/// Runs `grainbox snapshot`.
+pub fn snapshot(args: &SnapshotArgs) -> Result<(), CliError> {
+    let shot = shot(args)?;
+    let backend = Backend::from_name(&args.backend)
+        .ok_or_else(|| CliError::BadInput(format!("--backend {}: unknown", args.backend)))?;
+    let rendered = render(&shot, backend).map_err(|e| CliError::Io(format!("cannot render: {e}")))?;
+    if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| CliError::Io(format!("cannot create {}: {e}", dir.display())))?;
+    }
+    rendered
+        .image
+        .save(&args.out)
+        .map_err(|e| CliError::Io(format!("cannot write {}: {e}", args.out.display())))?;
+    let [w, h] = shot.size;
+    eprintln!(
+        "grainbox: {} of {} at t = {} s, {w}x{h}, rendered on {}; wrote {}",
+        shot.view.name(),
+        shot.scene,
+        shot.time,
+        rendered.adapter,
+        args.out.display()
+    );
+    Ok(())
+}

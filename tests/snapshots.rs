@@ -1,0 +1,291 @@
+//! Snapshot tests: the app and its views rendered headless with wgpu (egui_kittest), on
+//! both of Mesa's software drivers: lavapipe (Vulkan) and llvmpipe (GL). Each scenario is
+//! rendered on both and compared with the one baseline `tests/snapshots/NAME.png`.
+//!
+//! The pictures are deterministic: real physics from seed 1 to a fixed simulated time,
+//! then paused; a fixed number of frames; no wall-clock readouts
+//! (`grainbox::snapshot` has the details). A backend that is missing fails the test (it
+//! does not skip): `scripts/test` installs both drivers.
+//!
+//!     UPDATE_SNAPSHOTS=1 cargo test --test snapshots       # rewrite the failing baselines
+//!     UPDATE_SNAPSHOTS=force cargo test --test snapshots   # rewrite all of them
+//!
+//! When updating, only the Vulkan rendering is written and compared; run the tests again
+//! without `UPDATE_SNAPSHOTS` to check GL against the new baselines.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::Mutex;
+
+use egui_kittest::{SnapshotError, SnapshotOptions, try_image_snapshot_options};
+use grainbox::snapshot::{Backend, Rendered, Shot, View, render};
+
+/// Per-pixel threshold of the comparison (weighted squared YIQ distance, egui_kittest's
+/// unit; its default is 0.6). Measured (`backend_differences`): GL and Vulkan differ in at
+/// most 7 pixels of any scenario, all of them by less than 0.6.
+const THRESHOLD: f32 = 1.0;
+/// Pixels that may exceed [`THRESHOLD`] before a snapshot fails: measured 0 between the
+/// backends, ~30 000 for α_w = 1 instead of 0.7 (`a_changed_alpha_w_fails_the_snapshot`).
+const MAX_FAILED_PIXELS: usize = 100;
+/// The backends every scenario is rendered on, the first one writes the baselines.
+const BACKENDS: [Backend; 2] = [Backend::Vulkan, Backend::Gl];
+
+/// One renderer at a time: the software drivers use every core anyway, and GL contexts
+/// on several threads at once gain nothing.
+static GPU: Mutex<()> = Mutex::new(());
+
+fn baselines() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots")
+}
+
+fn options(dir: &Path) -> SnapshotOptions {
+    SnapshotOptions::new()
+        .threshold(THRESHOLD)
+        .max_failed_pixels(MAX_FAILED_PIXELS)
+        .output_path(dir)
+}
+
+/// Whether `UPDATE_SNAPSHOTS` asks to rewrite baselines.
+fn updating() -> bool {
+    std::env::var("UPDATE_SNAPSHOTS")
+        .is_ok_and(|v| !matches!(v.as_str(), "" | "0" | "false" | "no" | "off"))
+}
+
+fn render_on(shot: &Shot, backend: Backend, name: &str) -> Rendered {
+    render(shot, backend).unwrap_or_else(|e| {
+        panic!(
+            "{name}: cannot render on {}: {e}\n(the snapshot tests need both Mesa drivers: \
+             apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri mesa-vulkan-drivers)",
+            backend.name()
+        )
+    })
+}
+
+/// Renders `shot` on every backend and compares each with the baseline `name`.
+fn check(name: &str, shot: &Shot) {
+    let _gpu = GPU.lock().unwrap_or_else(|e| e.into_inner());
+    let mut failures = Vec::new();
+    for (i, backend) in BACKENDS.into_iter().enumerate() {
+        if i > 0 && updating() {
+            break;
+        }
+        let rendered = render_on(shot, backend, name);
+        assert_eq!(rendered.image.dimensions(), (shot.size[0], shot.size[1]));
+        if let Err(e) = try_image_snapshot_options(&rendered.image, name, &options(&baselines()))
+        {
+            failures.push(format!("on {}: {e}", rendered.adapter));
+        }
+    }
+    assert!(failures.is_empty(), "{name}:\n{}", failures.join("\n"));
+}
+
+fn shot(scene: &str, view: View) -> Shot {
+    Shot::new(scene, view).expect("a built-in scene")
+}
+
+#[test]
+fn app_experiment() {
+    check("app_experiment", &shot("experiment", View::App));
+}
+
+#[test]
+fn app_elastic_walls() {
+    check("app_elastic_walls", &shot("elastic-walls", View::App));
+}
+
+#[test]
+fn app_inclined_walls() {
+    check("app_inclined_walls", &shot("inclined-walls", View::App));
+}
+
+#[test]
+fn view_particles() {
+    check("view_particles", &shot("experiment", View::Particles));
+}
+
+#[test]
+fn view_velocity() {
+    check("view_velocity", &shot("experiment", View::Velocity));
+}
+
+#[test]
+fn view_density() {
+    check("view_density", &shot("experiment", View::Density));
+}
+
+#[test]
+fn view_temperature() {
+    check("view_temperature", &shot("experiment", View::Temperature));
+}
+
+#[test]
+fn fig2_three_panels() {
+    check("fig2_three_panels", &shot("experiment", View::Fig2));
+}
+
+#[test]
+fn panel_dark() {
+    check("panel_dark", &shot("experiment", View::Panel));
+}
+
+#[test]
+fn panel_light() {
+    let mut s = shot("experiment", View::Panel);
+    s.theme = egui::Theme::Light;
+    check("panel_light", &s);
+}
+
+/// The snapshots can fail: with elastic side walls (α_w = 1 instead of 0.7) the
+/// temperature map differs from its baseline by more than the threshold, on both
+/// backends. Compared against a copy of the baseline, so that nothing is written next to
+/// the real one.
+#[test]
+fn a_changed_alpha_w_fails_the_snapshot() {
+    if updating() {
+        eprintln!("UPDATE_SNAPSHOTS is set: skipped (it would rewrite the copy)");
+        return;
+    }
+    let name = "view_temperature";
+    let baseline = baselines().join(format!("{name}.png"));
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("must-fail");
+    std::fs::create_dir_all(&dir).expect("creates the directory");
+    std::fs::copy(&baseline, dir.join(format!("{name}.png")))
+        .unwrap_or_else(|e| panic!("no baseline {}: {e}", baseline.display()));
+    let changed = shot("experiment", View::Temperature)
+        .with("alpha_w", "1")
+        .expect("valid");
+    let _gpu = GPU.lock().unwrap_or_else(|e| e.into_inner());
+    for backend in BACKENDS {
+        let rendered = render_on(&changed, backend, name);
+        match try_image_snapshot_options(&rendered.image, name, &options(&dir)) {
+            Err(SnapshotError::Diff { diff, .. }) => {
+                assert!(diff as usize > MAX_FAILED_PIXELS);
+                eprintln!(
+                    "alpha_w = 1 on {}: {diff} pixels over the threshold",
+                    rendered.adapter
+                );
+            }
+            Err(e) => panic!("expected a diff on {}, got: {e}", rendered.adapter),
+            Ok(()) => panic!(
+                "alpha_w = 1 passed the alpha_w = 0.7 snapshot on {}",
+                rendered.adapter
+            ),
+        }
+    }
+}
+
+/// How far the two backends are apart, scenario by scenario: the number of pixels over
+/// each per-pixel threshold, GL against Vulkan. A measurement, not a check:
+///
+///     cargo test --test snapshots backend_differences -- --ignored --nocapture
+#[test]
+#[ignore = "a measurement: run with --ignored --nocapture"]
+fn backend_differences() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("backend-diff");
+    std::fs::create_dir_all(&dir).expect("creates the directory");
+    let mut light = shot("experiment", View::Panel);
+    light.theme = egui::Theme::Light;
+    let scenarios = [
+        ("app_experiment", shot("experiment", View::App)),
+        ("app_elastic_walls", shot("elastic-walls", View::App)),
+        ("app_inclined_walls", shot("inclined-walls", View::App)),
+        ("view_particles", shot("experiment", View::Particles)),
+        ("view_velocity", shot("experiment", View::Velocity)),
+        ("view_density", shot("experiment", View::Density)),
+        ("view_temperature", shot("experiment", View::Temperature)),
+        ("fig2_three_panels", shot("experiment", View::Fig2)),
+        ("panel_dark", shot("experiment", View::Panel)),
+        ("panel_light", light),
+    ];
+    let _gpu = GPU.lock().unwrap_or_else(|e| e.into_inner());
+    for (name, s) in &scenarios {
+        let vk = render_on(s, Backend::Vulkan, name);
+        let gl = render_on(s, Backend::Gl, name);
+        vk.image
+            .save(dir.join(format!("{name}.png")))
+            .expect("saves");
+        let exact = SnapshotOptions::new().threshold(0.0).output_path(&dir);
+        match try_image_snapshot_options(&gl.image, *name, &exact) {
+            Ok(()) => println!("{name}: identical"),
+            Err(SnapshotError::Diff {
+                failing_pixels_by_threshold,
+                ..
+            }) => println!("{name}: {failing_pixels_by_threshold:?}"),
+            Err(e) => println!("{name}: {e}"),
+        }
+    }
+}
+
+/// Distinct colours in a PNG (a blank picture has one or two).
+fn colours(path: &Path) -> usize {
+    let image = image::open(path).expect("a PNG").to_rgba8();
+    let mut seen: Vec<[u8; 4]> = image.pixels().map(|p| p.0).collect();
+    seen.sort_unstable();
+    seen.dedup();
+    seen.len()
+}
+
+fn grainbox(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_grainbox"))
+        .args(args)
+        .output()
+        .expect("runs grainbox")
+}
+
+#[test]
+fn the_snapshot_command_writes_the_png_it_is_asked_for() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("snapshot-cli");
+    std::fs::create_dir_all(&dir).expect("creates the directory");
+    let out = dir.join("density.png");
+    let _ = std::fs::remove_file(&out);
+    let _gpu = GPU.lock().unwrap_or_else(|e| e.into_inner());
+    let run = grainbox(&[
+        "snapshot",
+        "--scene",
+        "experiment",
+        "--set",
+        "n=400",
+        "--time",
+        "1",
+        "--view",
+        "density",
+        "--size",
+        "320x240",
+        "--out",
+        out.to_str().expect("a UTF-8 path"),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let image = image::open(&out).expect("a PNG");
+    assert_eq!((image.width(), image.height()), (320, 240));
+    let n = colours(&out);
+    assert!(n > 20, "only {n} colours: blank?");
+}
+
+#[test]
+fn the_snapshot_command_refuses_bad_flags_with_exit_code_2() {
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("never.png");
+    let out = out.to_str().expect("a UTF-8 path");
+    for (args, names) in [
+        (vec!["--view", "sideways"], "--view"),
+        (vec!["--view", "app", "--size", "big"], "--size"),
+        (vec!["--view", "app", "--size", "0x10"], "--size"),
+        (vec!["--view", "app", "--scene", "nowhere"], "--scene"),
+        (vec!["--view", "app", "--set", "alpha_w=7"], "alpha_w"),
+        (vec!["--view", "app", "--time=-1"], "--time"),
+        (vec!["--view", "app", "--theme", "pink"], "--theme"),
+    ] {
+        let mut all = vec!["snapshot", "--out", out];
+        all.extend(&args);
+        let run = grainbox(&all);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(names), "{args:?}: {stderr}");
+    }
+    let run = grainbox(&["snapshot", "--view", "app", "--out", "picture.jpg"]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("--out"));
+}
