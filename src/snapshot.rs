@@ -183,12 +183,8 @@ impl Shot {
     /// A snapshot of `view` for the built-in scene `scene`, with its parameters, seed 1,
     /// [`DEFAULT_TIME`], the view's [`View::default_size`] and the dark theme.
     pub fn new(scene: &str, view: View) -> Result<Self, String> {
-        let found = scenes::find(scene).ok_or_else(|| {
-            format!(
-                "unknown scene '{scene}'; known scenes: {}",
-                scenes::names()
-            )
-        })?;
+        let found = scenes::find(scene)
+            .ok_or_else(|| format!("unknown scene '{scene}'; known scenes: {}", scenes::names()))?;
         Ok(Self {
             scene: scene.to_owned(),
             params: found.params,

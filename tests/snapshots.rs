@@ -71,8 +71,7 @@ fn check(name: &str, shot: &Shot) {
         }
         let rendered = render_on(shot, backend, name);
         assert_eq!(rendered.image.dimensions(), (shot.size[0], shot.size[1]));
-        if let Err(e) = try_image_snapshot_options(&rendered.image, name, &options(&baselines()))
-        {
+        if let Err(e) = try_image_snapshot_options(&rendered.image, name, &options(&baselines())) {
             failures.push(format!("on {}: {e}", rendered.adapter));
         }
     }

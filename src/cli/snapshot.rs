@@ -77,7 +77,10 @@ pub fn shot(args: &SnapshotArgs) -> Result<Shot, CliError> {
         _ => egui::Theme::Dark,
     };
     if !(args.time.is_finite() && args.time >= 0.0) {
-        return Err(bad("--time", format!("{}: must be a number ≥ 0 (s)", args.time)));
+        return Err(bad(
+            "--time",
+            format!("{}: must be a number ≥ 0 (s)", args.time),
+        ));
     }
     shot.check().map_err(CliError::BadInput)?;
     let png = args
@@ -98,7 +101,8 @@ pub fn snapshot(args: &SnapshotArgs) -> Result<(), CliError> {
     let shot = shot(args)?;
     let backend = Backend::from_name(&args.backend)
         .ok_or_else(|| CliError::BadInput(format!("--backend {}: unknown", args.backend)))?;
-    let rendered = render(&shot, backend).map_err(|e| CliError::Io(format!("cannot render: {e}")))?;
+    let rendered =
+        render(&shot, backend).map_err(|e| CliError::Io(format!("cannot render: {e}")))?;
     if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir)
             .map_err(|e| CliError::Io(format!("cannot create {}: {e}", dir.display())))?;
