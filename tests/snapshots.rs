@@ -288,3 +288,21 @@ fn the_snapshot_command_refuses_bad_flags_with_exit_code_2() {
     assert_eq!(run.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&run.stderr).contains("--out"));
 }
+
+#[test]
+fn views_and_backends_are_named_as_the_command_line_takes_them() {
+    for (view, name) in View::ALL.into_iter().zip(View::NAMES) {
+        assert_eq!(view.name(), name);
+        assert_eq!(View::from_name(name), Some(view));
+    }
+    for name in Backend::NAMES {
+        assert_eq!(Backend::from_name(name).map(Backend::name), Some(name));
+    }
+    assert_eq!(View::from_name("sideways"), None);
+    let s = shot("experiment", View::Density)
+        .with("alpha_w", "0.5")
+        .expect("valid");
+    assert_eq!(s.params.alpha_w, 0.5);
+    assert!(shot("experiment", View::App).with("alpha_w", "7").is_err());
+    assert!(Shot::new("nowhere", View::App).is_err());
+}
