@@ -23,6 +23,21 @@ pub struct BenchArgs {
     /// Wall seconds per measurement.
     #[arg(long, default_value_t = 3.0)]
     pub seconds: f64,
+    /// Run exactly this many events per measurement instead of `--seconds` (for
+    /// instruction counts under `valgrind --tool=callgrind`, which do not depend on the
+    /// machine's load).
+    #[arg(long)]
+    pub events: Option<u64>,
+    /// Run only this measurement: dense, paper, experiment, dense-1e3, dense-1e5 or queue.
+    #[arg(long)]
+    pub only: Option<String>,
+}
+
+/// How long each measurement runs.
+#[derive(Clone, Copy, Debug)]
+enum Span {
+    Seconds(f64),
+    Events(u64),
 }
 
 /// Dense elastic disks without gravity at packing fraction `nu` in a square box.
@@ -47,15 +62,20 @@ struct Measured {
     sim_per_wall: f64,
 }
 
-/// Runs `sim` for about `seconds` of wall time after a short warm-up.
-fn measure(sim: &mut Simulation, seconds: f64) -> Measured {
+/// Runs `sim` for `span` after a short warm-up.
+fn measure(sim: &mut Simulation, span: Span) -> Measured {
     // Warm-up: let the lattice melt.
     sim.run_events(20 * sim.len() as u64);
     let (c0, t0) = (*sim.counters(), sim.time());
     let clock = Instant::now();
-    let chunk = 200_000;
-    while clock.elapsed().as_secs_f64() < seconds {
-        sim.run_events(chunk);
+    match span {
+        Span::Seconds(seconds) => {
+            let chunk = 200_000;
+            while clock.elapsed().as_secs_f64() < seconds {
+                sim.run_events(chunk);
+            }
+        }
+        Span::Events(n) => sim.run_events(n),
     }
     let wall = clock.elapsed().as_secs_f64();
     let c = *sim.counters();
@@ -78,44 +98,92 @@ fn row(name: &str, m: &Measured) {
 /// Runs `grainbox bench`.
 pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
     match args.suite {
-        Suite::Core => core(args.seconds),
+        Suite::Core => {
+            let span = match args.events {
+                Some(n) => Span::Events(n),
+                None => Span::Seconds(args.seconds),
+            };
+            const NAMES: [&str; 6] = [
+                "dense",
+                "paper",
+                "experiment",
+                "dense-1e3",
+                "dense-1e5",
+                "queue",
+            ];
+            if let Some(only) = &args.only
+                && !NAMES.contains(&only.as_str())
+            {
+                return Err(CliError::BadInput(format!(
+                    "--only: unknown measurement '{only}' (one of {})",
+                    NAMES.join(", ")
+                )));
+            }
+            core(span, args.only.as_deref())
+        }
     }
 }
 
-fn core(seconds: f64) -> Result<(), CliError> {
+/// The paper scene of the speed targets: the experiment's driving in a box 720 mm wide
+/// with N = 2000.
+pub fn paper_scene() -> SimParams {
+    SimParams {
+        n: 2000,
+        lx: 720.0,
+        ..SimParams::default()
+    }
+}
+
+fn core(span: Span, only: Option<&str>) -> Result<(), CliError> {
     let new = |p: SimParams| Simulation::new(p, 1).map_err(|e| CliError::BadInput(e.to_string()));
+    let wanted = |name: &str| only.is_none_or(|o| o == name);
     println!(
         "{:<44} {:>9} {:>9} {:>12}",
         "scene", "Mev/s", "Mcoll/s", "sim s/wall s"
     );
-    let mut dense = new(dense_elastic(10_000, 0.5))?;
-    let m = measure(&mut dense, seconds);
-    row("dense elastic ν=0.5 N=1e4 g=0", &m);
-    let paper = SimParams {
-        n: 2000,
-        lx: 720.0,
-        ..SimParams::default()
-    };
-    let mut sim = new(paper)?;
-    sim.advance(5.0);
-    row("paper scene N=2000 lx=720", &measure(&mut sim, seconds));
-    let mut sim = new(SimParams::default())?;
-    row("experiment N=1000 lx=175", &measure(&mut sim, seconds));
-    let mut small = new(dense_elastic(1_000, 0.5))?;
-    let m3 = measure(&mut small, seconds);
-    row("dense elastic ν=0.5 N=1e3 g=0", &m3);
-    let mut large = new(dense_elastic(100_000, 0.5))?;
-    let m5 = measure(&mut large, seconds);
-    row("dense elastic ν=0.5 N=1e5 g=0", &m5);
-    println!(
-        "events/s ratio N=1e3 / N=1e5: {:.2} (target ≤ 1.5)",
-        m3.events / m5.events
-    );
+    if wanted("dense") {
+        let mut dense = new(dense_elastic(10_000, 0.5))?;
+        row("dense elastic ν=0.5 N=1e4 g=0", &measure(&mut dense, span));
+    }
+    if wanted("paper") {
+        let mut sim = new(paper_scene())?;
+        sim.advance(5.0);
+        row("paper scene N=2000 lx=720", &measure(&mut sim, span));
+    }
+    if wanted("experiment") {
+        let mut sim = new(SimParams::default())?;
+        row("experiment N=1000 lx=175", &measure(&mut sim, span));
+    }
+    let (mut m3, mut m5) = (None, None);
+    if wanted("dense-1e3") {
+        let mut small = new(dense_elastic(1_000, 0.5))?;
+        let m = measure(&mut small, span);
+        row("dense elastic ν=0.5 N=1e3 g=0", &m);
+        m3 = Some(m);
+    }
+    if wanted("dense-1e5") {
+        let mut large = new(dense_elastic(100_000, 0.5))?;
+        let m = measure(&mut large, span);
+        row("dense elastic ν=0.5 N=1e5 g=0", &m);
+        m5 = Some(m);
+    }
+    if let (Some(m3), Some(m5)) = (m3, m5) {
+        println!(
+            "events/s ratio N=1e3 / N=1e5: {:.2} (target ≤ 1.5)",
+            m3.events / m5.events
+        );
+    }
+    if !wanted("queue") {
+        return Ok(());
+    }
     println!();
-    println!("queue, hold workload (M holds/s)    tournament tree   indexed binary heap");
+    println!("queue, hold workload (M holds/s)   tournament tree  binary heap  calendar (core)");
     for n in [1_000, 10_000, 100_000] {
-        let (tree, heap) = super::bench_queue::hold_rates(n, 3_000_000);
-        println!("N = {n:<8}                         {tree:>15.2} {heap:>21.2}");
+        let r = super::bench_queue::hold_rates(n, 3_000_000);
+        println!(
+            "N = {n:<8}                        {:>15.2} {:>12.2} {:>16.2}",
+            r.tree, r.heap, r.calendar
+        );
     }
     Ok(())
 }

@@ -1,15 +1,16 @@
-//! The queue comparison of `grainbox bench core`: the indexed binary heap the core uses
-//! against a tournament tree (the other common choice for one-event-per-particle
-//! EDMD), on the classic "hold" workload of event-driven codes: pop the earliest slot,
+//! The queue comparison of `grainbox bench core`: the calendar queue the core uses
+//! against an indexed binary heap and a tournament tree (the other common choices for
+//! one-event-per-particle EDMD), on the classic "hold" workload of event-driven codes: pop the earliest slot,
 //! give it and one random partner new times a random interval ahead.
 
 use std::time::Instant;
 
-use crate::sim::queue::EventTree as IndexedHeapCore;
+use crate::sim::calendar::CalendarQueue;
+use crate::sim::queue::EventTree as IndexedHeap;
 use crate::sim::rng::SimRng;
 
 /// A tournament tree of `f64` times keyed by slot: the core's first queue, kept here as
-/// the comparison.
+/// a comparison.
 #[derive(Clone, Debug)]
 struct TournamentTree {
     leaves: usize,
@@ -92,12 +93,12 @@ impl TournamentTree {
 
 /// The two operations the hold workload needs from a queue.
 trait Queue {
-    fn min(&self) -> (usize, f64);
+    fn min(&mut self) -> (usize, f64);
     fn set(&mut self, slot: usize, time: f64);
 }
 
 impl Queue for TournamentTree {
-    fn min(&self) -> (usize, f64) {
+    fn min(&mut self) -> (usize, f64) {
         TournamentTree::min(self)
     }
     fn set(&mut self, slot: usize, time: f64) {
@@ -105,12 +106,21 @@ impl Queue for TournamentTree {
     }
 }
 
-impl Queue for IndexedHeapCore {
-    fn min(&self) -> (usize, f64) {
-        IndexedHeapCore::min(self)
+impl Queue for IndexedHeap {
+    fn min(&mut self) -> (usize, f64) {
+        IndexedHeap::min(self)
     }
     fn set(&mut self, slot: usize, time: f64) {
-        IndexedHeapCore::set(self, slot, time);
+        IndexedHeap::set(self, slot, time);
+    }
+}
+
+impl Queue for CalendarQueue {
+    fn min(&mut self) -> (usize, f64) {
+        CalendarQueue::min(self)
+    }
+    fn set(&mut self, slot: usize, time: f64) {
+        CalendarQueue::set(self, slot, time);
     }
 }
 
@@ -134,9 +144,19 @@ fn hold(mut queue: impl Queue, init: &[f64], draws: &[(f64, f64, usize)]) -> (f6
     )
 }
 
-/// Millions of hold operations per second for (tournament tree, the core's indexed heap)
-/// at `n`.
-pub fn hold_rates(n: usize, ops: usize) -> (f64, f64) {
+/// Millions of hold operations per second at `n`.
+#[derive(Clone, Copy, Debug)]
+pub struct HoldRates {
+    /// Tournament tree.
+    pub tree: f64,
+    /// Indexed binary heap.
+    pub heap: f64,
+    /// Calendar queue (the core's).
+    pub calendar: f64,
+}
+
+/// Millions of hold operations per second for each queue at `n`.
+pub fn hold_rates(n: usize, ops: usize) -> HoldRates {
     let mut rng = SimRng::new(1);
     let init: Vec<f64> = (0..n).map(|_| rng.uniform()).collect();
     let draws: Vec<(f64, f64, usize)> = (0..ops)
@@ -144,11 +164,15 @@ pub fn hold_rates(n: usize, ops: usize) -> (f64, f64) {
         .collect();
 
     let (tree_rate, check) = hold(TournamentTree::new(n), &init, &draws);
-    let (heap_rate, check2) = hold(IndexedHeapCore::new(n), &init, &draws);
-    // Both must have produced the same event sequence.
-    assert!(
-        (check - check2).abs() <= 1e-9 * check.abs(),
-        "queues disagree"
-    );
-    (tree_rate, heap_rate)
+    let (heap_rate, check2) = hold(IndexedHeap::new(n), &init, &draws);
+    let (calendar_rate, check3) = hold(CalendarQueue::new(n), &init, &draws);
+    // All must have produced the same event sequence.
+    for c in [check2, check3] {
+        assert!((check - c).abs() <= 1e-9 * check.abs(), "queues disagree");
+    }
+    HoldRates {
+        tree: tree_rate,
+        heap: heap_rate,
+        calendar: calendar_rate,
+    }
 }

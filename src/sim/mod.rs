@@ -18,6 +18,7 @@
 //! Disks are only moved at their own events (local clocks).
 
 pub mod analysis;
+pub mod calendar;
 pub mod cells;
 mod changes;
 pub mod colormap;

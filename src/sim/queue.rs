@@ -1,11 +1,10 @@
-//! The scheduler's priority queue: an indexed binary min-heap over the disks, each slot
-//! holding the time of that disk's next event.
+//! An indexed binary min-heap over the disks, each slot holding the time of that disk's
+//! next event: the core's queue until the calendar queue ([`super::calendar`]) replaced
+//! it by measurement. Kept as the reference the calendar queue is tested against and as a
+//! comparison in `grainbox bench core`.
 //!
-//! Every disk has exactly one entry, so an update moves one entry up or down the heap
-//! (O(log N), usually a few levels) and the earliest event is read at the root in O(1).
-//! Chosen by measurement over a tournament tree (`grainbox bench core`, "hold" workload:
-//! the heap did 1.4× more updates per second at N = 10³ … 10⁵ on the 2-core CI machine).
-//! Runs are deterministic: the heap's layout depends only on the sequence of updates.
+//! Every slot has exactly one entry, so an update moves one entry up or down the heap
+//! (O(log N)) and the earliest event is read at the root in O(1).
 
 /// An indexed binary min-heap of `f64` times keyed by slot.
 #[derive(Clone, Debug)]

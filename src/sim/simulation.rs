@@ -1,5 +1,6 @@
 //! [`Simulation`]: the one scheduler that all effects hang on, and its event loop.
 
+use super::calendar::CalendarQueue;
 use super::cells::{CellGrid, NEAR_BASE, NEAR_LEFT, NEAR_RIGHT, NEAR_TOP, NONE};
 use super::counters::EventCounters;
 use super::disk::{CellSide, Disk, EventKind, NextEvent, Wall};
@@ -8,7 +9,6 @@ use super::effects::{Base, Effects};
 use super::geometry::{BoxGeometry, Plane, RADIUS};
 use super::observables::Observables;
 use super::params::{ParamError, SimParams};
-use super::queue::EventTree;
 use super::rng::SimRng;
 
 /// The local clock is moved back to 0 once it passes this many seconds, so that round-off
@@ -65,7 +65,7 @@ pub struct Simulation {
     pub(super) effects: Effects,
     pub(super) disks: Vec<Disk>,
     pub(super) next: Vec<NextEvent>,
-    pub(super) tree: EventTree,
+    pub(super) tree: CalendarQueue,
     pub(super) grid: CellGrid,
     pub(super) rng: SimRng,
     /// Local time, s.
@@ -99,7 +99,7 @@ impl Simulation {
             grid: CellGrid::new(&geom, 1.0),
             disks,
             next: Vec::new(),
-            tree: EventTree::new(1),
+            tree: CalendarQueue::new(1),
             rng,
             now: 0.0,
             epoch: 0.0,
@@ -168,7 +168,7 @@ impl Simulation {
             let (cx, cy) = self.grid.locate(self.disks[i].x, self.disks[i].y);
             self.link(i, self.grid.index(cx, cy));
         }
-        self.tree = EventTree::new(self.disks.len());
+        self.tree = CalendarQueue::new(self.disks.len());
         self.next = vec![NextEvent::NONE; self.disks.len()];
         for i in 0..self.disks.len() {
             let e = self.predict(i);
