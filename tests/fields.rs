@@ -337,3 +337,39 @@ fn command_line_writes_fields_maps_and_sweeps() {
     assert!(sweep.join("width_vs_v0sq.png").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The map error of `grainbox bench accuracy` (src/sim/compare.rs): 0 against itself;
+/// against an independent run it is positive and about √2 × the reference's own noise
+/// when both runs are equally long.
+#[test]
+fn map_error_is_zero_for_itself_and_noise_for_a_twin() {
+    use grainbox::sim::compare::{map_error, reference_noise};
+    let average = |seed: u64| {
+        let mut sim = equilibrium(seed, 10.0);
+        let mut s = FieldSampler::new(
+            &sim,
+            FieldConfig {
+                cell: 20.0,
+                ..FieldConfig::default()
+            },
+        );
+        run(&mut sim, &mut s, 20.0);
+        s.fields()
+    };
+    let (a, b) = (average(21), average(22));
+    let same = map_error(&a, &a);
+    assert_eq!(same.combined(), 0.0);
+    assert!((same.coverage - 1.0).abs() < 1e-12);
+    let twin = map_error(&b, &a);
+    let floor = reference_noise(&a);
+    for (e, n, what) in [
+        (twin.density, floor.density, "density"),
+        (twin.temperature, floor.temperature, "temperature"),
+    ] {
+        let ratio = e / n;
+        assert!(
+            (0.9..2.2).contains(&ratio),
+            "{what}: error {e}, reference noise {n}, ratio {ratio}"
+        );
+    }
+}

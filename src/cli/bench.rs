@@ -1,28 +1,48 @@
-//! `grainbox bench core`: speed of the event loop on fixed scenes (one core).
+//! `grainbox bench core`: speed of the event loop on fixed scenes (one core); the
+//! `effects` and `accuracy` suites live in their own modules.
 
 use std::time::Instant;
 
-use clap::{Args, ValueEnum};
+use clap::{Args, Subcommand};
 
 use super::CliError;
 use crate::sim::{BaseModel, SimParams, Simulation};
 
 /// Which benchmark.
-#[derive(Clone, Copy, Debug, ValueEnum)]
+#[derive(Subcommand, Debug)]
 pub enum Suite {
     /// Event-loop speed: dense elastic disks, the paper scene, scaling with N.
-    Core,
+    Core(CoreArgs),
+    /// What each effect costs on the paper scene, on and off: DIR/effects.csv.
+    Effects(super::bench_effects::EffectsArgs),
+    /// Error of the maps against wall time for every accuracy knob: DIR/accuracy.{csv,png,md}.
+    Accuracy(super::bench_accuracy::AccuracyArgs),
 }
 
 /// Flags of `grainbox bench`.
 #[derive(Args, Debug)]
 pub struct BenchArgs {
     /// The benchmark to run.
-    #[arg(value_enum)]
+    #[command(subcommand)]
     pub suite: Suite,
+}
+
+/// Flags of `grainbox bench core`.
+#[derive(Args, Debug)]
+pub struct CoreArgs {
     /// Wall seconds per measurement.
     #[arg(long, default_value_t = 3.0)]
     pub seconds: f64,
+}
+
+/// The paper scene of the benchmarks: the width series' N = 2000 disks in a 720 mm wide
+/// box (2.78 layers at rest), otherwise the experiment's parameters.
+pub fn paper_scene() -> SimParams {
+    SimParams {
+        n: 2000,
+        lx: 720.0,
+        ..SimParams::default()
+    }
 }
 
 /// Dense elastic disks without gravity at packing fraction `nu` in a square box.
@@ -77,8 +97,10 @@ fn row(name: &str, m: &Measured) {
 
 /// Runs `grainbox bench`.
 pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
-    match args.suite {
-        Suite::Core => core(args.seconds),
+    match &args.suite {
+        Suite::Core(a) => core(a.seconds),
+        Suite::Effects(a) => super::bench_effects::bench_effects(a),
+        Suite::Accuracy(a) => super::bench_accuracy::bench_accuracy(a),
     }
 }
 
@@ -91,12 +113,7 @@ fn core(seconds: f64) -> Result<(), CliError> {
     let mut dense = new(dense_elastic(10_000, 0.5))?;
     let m = measure(&mut dense, seconds);
     row("dense elastic ν=0.5 N=1e4 g=0", &m);
-    let paper = SimParams {
-        n: 2000,
-        lx: 720.0,
-        ..SimParams::default()
-    };
-    let mut sim = new(paper)?;
+    let mut sim = new(paper_scene())?;
     sim.advance(5.0);
     row("paper scene N=2000 lx=720", &measure(&mut sim, seconds));
     let mut sim = new(SimParams::default())?;

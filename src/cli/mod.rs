@@ -4,8 +4,11 @@
 //! code 2.
 
 mod bench;
+mod bench_accuracy;
+mod bench_effects;
 mod bench_queue;
 mod fields_out;
+mod plot;
 mod run;
 mod samplers;
 mod scenes;
@@ -32,7 +35,8 @@ enum Command {
     Run(run::RunArgs),
     /// Lists the built-in scenes and their parameters.
     Scenes,
-    /// Measures speed (`core`).
+    /// Measures speed (`core`), the cost of each effect (`effects`) and of accuracy
+    /// (`accuracy`).
     Bench(bench::BenchArgs),
     /// Runs every member of a sweep scene (e.g. `v0-scan`) in parallel; writes sweep.csv.
     Sweep(sweep::SweepArgs),

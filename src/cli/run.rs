@@ -56,7 +56,8 @@ pub struct RunArgs {
     pub out: PathBuf,
 }
 
-fn positive(flag: &str, v: f64) -> Result<f64, CliError> {
+/// `v` if it is a finite positive number, else a bad-input error naming `flag`.
+pub fn positive(flag: &str, v: f64) -> Result<f64, CliError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
@@ -166,12 +167,15 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let imp = sim.impulses();
     let rate = |v: f64| if imp.span > 0.0 { v / imp.span } else { 0.0 };
     let validation = sim.validate();
+    // `run` always samples the fields, so that effect is always on.
+    let mut effects = sim.effects().active();
+    effects.push(crate::sim::effects::FIELD_SAMPLING);
     let summary = json!({
         "scene": args.scene,
         "member": member,
         "seed": seed,
         "params": params.resolved_json(),
-        "effects": sim.effects().active(),
+        "effects": effects,
         "warmup": args.warmup,
         "sim_time": sim_time,
         "wall_time_s": wall,

@@ -21,6 +21,7 @@ pub mod analysis;
 pub mod cells;
 mod changes;
 pub mod colormap;
+pub mod compare;
 pub mod counters;
 pub mod disk;
 pub mod dynamics;

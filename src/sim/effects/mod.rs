@@ -2,6 +2,22 @@
 //! interaction for disk pairs, locals for the walls and the base, systems on their own
 //! clock). An effect that is off is an enum variant that does nothing, so it costs
 //! nothing on the event loop's hot path.
+//!
+//! How each effect of a scene is assembled, and what it costs when off:
+//! - **gravity** (`g_eff`): a number in the flight formulas; 0 gives straight flights
+//!   through the same code (no branch).
+//! - **disk-disk inelasticity** (`alpha` < 1) and **side-wall inelasticity**
+//!   (`alpha_w` < 1): [`Restitution::Elastic`] when α = 1, which returns 1 without
+//!   looking at the collapse guards.
+//! - **tilted walls** (`wall_angle` ≠ 0): the side walls are planes either way; a lean only
+//!   changes their normals, so there is no code to switch off.
+//! - **base** (`base`): one [`Base`] variant; only the piston runs a root finder.
+//! - **collapse guards** (`tc`, `v_el`): consulted only by dissipative contacts, so an
+//!   elastic scene never evaluates them; `tc = v_el = 0` switches them off.
+//! - **friction** (`friction` > 0): a ticker on its own clock; `None` schedules no event.
+//! - **field sampling**: a [`crate::sim::Sampler`] the caller hands to
+//!   [`crate::sim::Simulation::run`]; without one the loop never stops for it
+//!   ([`FIELD_SAMPLING`] is its name in summaries).
 
 mod base;
 mod friction;
@@ -14,6 +30,10 @@ pub use guard::CollapseGuard;
 pub use restitution::Restitution;
 
 use super::params::SimParams;
+
+/// Name of the field-sampling effect in summaries and benchmarks: it lives with the
+/// caller (a [`crate::sim::fields::FieldSampler`]), not in [`Effects`].
+pub const FIELD_SAMPLING: &str = "field-sampling";
 
 /// Every effect of a run, built from its parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -28,6 +48,9 @@ pub struct Effects {
     pub base: Base,
     /// Whether there is a top wall.
     pub top: bool,
+    /// Lean of the side walls from the vertical, degrees (0: straight walls). The walls'
+    /// planes in [`crate::sim::geometry::BoxGeometry`] carry it; this records the effect.
+    pub wall_angle: f64,
     /// The collapse guards (TC model and elastic-velocity threshold).
     pub guard: CollapseGuard,
     /// Friction during flight (time-stepped), when γ > 0.
@@ -43,6 +66,7 @@ impl Effects {
             side_walls: Restitution::new(p.alpha_w),
             base: Base::new(p, piston_phase),
             top: p.top == super::params::TopModel::Wall,
+            wall_angle: p.wall_angle,
             guard: CollapseGuard::new(p.tc, p.v_el),
             friction: (p.friction > 0.0).then(|| Friction::new(p.friction, p.friction_dt)),
         }
@@ -59,6 +83,9 @@ impl Effects {
         }
         if self.side_walls.is_dissipative() {
             names.push("side-wall-inelasticity");
+        }
+        if self.wall_angle != 0.0 {
+            names.push("tilted-walls");
         }
         names.push(match self.base {
             Base::Thermal { .. } => "thermal-base",

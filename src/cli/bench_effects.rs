@@ -1,0 +1,323 @@
+//! `grainbox bench effects`: what each effect of the paper scene costs, on and off.
+//!
+//! # The bare engine
+//! The paper scene (N = 2000, lx = 720 mm, ly = 600 mm, g_eff = 350 mm/s², thermal base
+//! at v0²) with every optional effect off: elastic disks (α = 1) and side walls
+//! (α_w = 1), straight walls, no collapse guards (tc = v_el = 0), no friction, no field
+//! sampler. Gravity and a base are kept because the scene cannot do without them: the
+//! gas is held by gravity and must be driven. With everything elastic, the thermal wall
+//! at v0² is exactly an equilibrium gas at T = v0², steady from the start.
+//!
+//! # Rows
+//! For every effect, `off` is the bare engine with that effect's key explicitly at its
+//! off value (and, where there is one, its other knob at a value that would be costly
+//! if the effect ran anyway: friction is off with a 0.1 ms step); `on` is the bare engine
+//! with that one effect at the paper scene's value (see [`EFFECTS`]). Gravity is the
+//! exception: its `on` state is the bare engine, and `off` (g = 0, straight flights
+//! through the same code) changes the state of the gas, so only its per-event cost
+//! (`events_per_wall_s`) is comparable. The piston's row uses α_b = 0.9: an elastic gas
+//! on an elastic piston heats without bound, with α_b = 0.9 it settles (at T ≈ 18 v0²,
+//! so again compare `events_per_wall_s`). The last rows, `paper-scene,on` and
+//! `paper-scene-piston,on`, have all the paper's effects on at once, with the thermal
+//! wall and with the piston.
+//!
+//! # Method
+//! Each configuration is built and warmed up once (seed 1). Every measurement then runs
+//! a clone of that warmed state for `--time` simulated seconds, so all repeats of one
+//! configuration do exactly the same work and differ only by the machine's noise. The
+//! repeats are interleaved (bare, effect 1 off, effect 1 on, …, then again), and each row
+//! reports the median over repeats and the spread (max − min)/median.
+
+use std::io::Write as _;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+
+use super::CliError;
+use super::bench::paper_scene;
+use super::run::positive;
+use crate::sim::fields::{FieldConfig, FieldSampler};
+use crate::sim::{BaseModel, NoSampler, Sampler, SimParams, Simulation};
+
+/// Flags of `grainbox bench effects`.
+#[derive(Args, Debug)]
+pub struct EffectsArgs {
+    /// Output directory for effects.csv (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Simulated seconds per measurement.
+    #[arg(long, default_value_t = 5.0)]
+    pub time: f64,
+    /// Measurements per configuration (interleaved); the median is reported.
+    #[arg(long, default_value_t = 5)]
+    pub repeats: usize,
+    /// Simulated warm-up of each configuration before its first measurement, s.
+    #[arg(long, default_value_t = 10.0)]
+    pub warmup: f64,
+    /// Number of disks (the paper scene has 2000; fewer for a quick check).
+    #[arg(long, default_value_t = 2000)]
+    pub n: usize,
+}
+
+/// One effect of the table: its name, what switches it off and what switches it on, as
+/// `key=value` settings on top of the bare engine (`sample` = the field sampler).
+pub struct EffectCase {
+    /// Name, as in `Effects::active()` where it has one.
+    pub name: &'static str,
+    /// Settings of the `off` row.
+    pub off: &'static [&'static str],
+    /// Settings of the `on` row.
+    pub on: &'static [&'static str],
+}
+
+/// The field sampler's pseudo-setting in [`EffectCase`] lists.
+const SAMPLE: &str = "sample=fields";
+
+/// Every effect the benchmark switches, in table order.
+pub const EFFECTS: &[EffectCase] = &[
+    EffectCase {
+        name: "gravity",
+        off: &["g_eff=0"],
+        on: &[],
+    },
+    EffectCase {
+        name: "disk-disk-inelasticity",
+        off: &["alpha=1"],
+        on: &["alpha=0.9"],
+    },
+    EffectCase {
+        name: "side-wall-inelasticity",
+        off: &["alpha_w=1"],
+        on: &["alpha_w=0.7"],
+    },
+    EffectCase {
+        name: "tilted-walls",
+        off: &["wall_angle=0"],
+        on: &["wall_angle=12"],
+    },
+    EffectCase {
+        name: "piston-base",
+        off: &["base=thermal"],
+        on: &["base=piston", "alpha_b=0.9"],
+    },
+    EffectCase {
+        name: "collapse-guards",
+        off: &["tc=0", "v_el=0"],
+        on: &["tc=1e-5", "v_el=0.1"],
+    },
+    EffectCase {
+        name: "friction",
+        off: &["friction=0", "friction_dt=1e-4"],
+        on: &["friction=1", "friction_dt=1e-3"],
+    },
+    EffectCase {
+        name: "field-sampling",
+        off: &[],
+        on: &[SAMPLE],
+    },
+];
+
+/// The paper scene's own effects, all on: the last rows, with the thermal base and with
+/// the piston.
+const PAPER: &[&str] = &["alpha=0.9", "alpha_w=0.7", "tc=1e-5", "v_el=0.1", SAMPLE];
+const PAPER_PISTON: &[&str] = &[
+    "alpha=0.9",
+    "alpha_w=0.7",
+    "tc=1e-5",
+    "v_el=0.1",
+    "base=piston",
+    SAMPLE,
+];
+
+/// The bare engine of the benchmark with `n` disks (see the module doc).
+pub fn bare(n: usize) -> SimParams {
+    SimParams {
+        n,
+        alpha: 1.0,
+        alpha_w: 1.0,
+        wall_angle: 0.0,
+        base: BaseModel::Thermal,
+        tc: 0.0,
+        v_el: 0.0,
+        friction: 0.0,
+        ..paper_scene()
+    }
+}
+
+/// A configuration to measure.
+struct Config {
+    effect: &'static str,
+    state: &'static str,
+    settings: Vec<&'static str>,
+    sim: Simulation,
+    sample: bool,
+    /// Per repeat: (sim s per wall s, events per wall s, events per sim s).
+    results: Vec<(f64, f64, f64)>,
+}
+
+fn build(
+    effect: &'static str,
+    state: &'static str,
+    settings: &[&'static str],
+    args: &EffectsArgs,
+) -> Result<Config, CliError> {
+    let mut p = bare(args.n);
+    let mut sample = false;
+    for s in settings {
+        if *s == SAMPLE {
+            sample = true;
+            continue;
+        }
+        let (k, v) = s.split_once('=').unwrap_or((s, ""));
+        p.set(k, v)
+            .map_err(|e| CliError::BadInput(format!("{effect} {state}: {e}")))?;
+    }
+    let mut sim = Simulation::new(p, 1).map_err(|e| CliError::BadInput(format!("--n: {e}")))?;
+    sim.advance(args.warmup);
+    Ok(Config {
+        effect,
+        state,
+        settings: settings.to_vec(),
+        sim,
+        sample,
+        results: Vec::new(),
+    })
+}
+
+/// One measurement: a clone of the warmed state run for `time` simulated seconds.
+fn measure(c: &Config, time: f64) -> (f64, f64, f64) {
+    let mut sim = c.sim.clone();
+    let mut fields;
+    let mut none = NoSampler;
+    let sampler: &mut dyn Sampler = if c.sample {
+        fields = FieldSampler::new(&sim, FieldConfig::default());
+        &mut fields
+    } else {
+        &mut none
+    };
+    let (e0, t0) = (sim.counters().total(), sim.time());
+    let clock = Instant::now();
+    sim.run(t0 + time, u64::MAX, sampler);
+    let wall = clock.elapsed().as_secs_f64().max(1e-9);
+    let events = (sim.counters().total() - e0) as f64;
+    let span = sim.time() - t0;
+    (span / wall, events / wall, events / span)
+}
+
+fn median(v: &[f64]) -> f64 {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let k = s.len() / 2;
+    if s.is_empty() {
+        f64::NAN
+    } else if s.len() % 2 == 1 {
+        s[k]
+    } else {
+        0.5 * (s[k - 1] + s[k])
+    }
+}
+
+/// (median, spread = (max − min)/median) of `v`.
+fn stats(v: &[f64]) -> (f64, f64) {
+    let m = median(v);
+    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    (m, (hi - lo) / m)
+}
+
+/// The CSV header of effects.csv.
+pub const HEADER: &str = "effect,state,sim_s_per_wall_s,spread,events_per_wall_s,\
+events_per_sim_s,vs_bare,repeats,settings";
+
+/// Runs `grainbox bench effects`.
+pub fn bench_effects(args: &EffectsArgs) -> Result<(), CliError> {
+    positive("--time", args.time)?;
+    if !(args.warmup.is_finite() && args.warmup >= 0.0) {
+        return Err(CliError::BadInput(format!(
+            "--warmup {}: must be ≥ 0",
+            args.warmup
+        )));
+    }
+    if args.repeats == 0 {
+        return Err(CliError::BadInput("--repeats 0: must be at least 1".into()));
+    }
+    if args.n == 0 {
+        return Err(CliError::BadInput("--n 0: must be at least 1".into()));
+    }
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| CliError::Io(format!("cannot create {}: {e}", args.out.display())))?;
+    let clock = Instant::now();
+    let mut configs = vec![build("none", "bare", &[], args)?];
+    for e in EFFECTS {
+        configs.push(build(e.name, "off", e.off, args)?);
+        configs.push(build(e.name, "on", e.on, args)?);
+    }
+    configs.push(build("paper-scene", "on", PAPER, args)?);
+    configs.push(build("paper-scene-piston", "on", PAPER_PISTON, args)?);
+    eprintln!(
+        "grainbox: {} configurations warmed up ({:.0} s); measuring {} × {} s simulated each",
+        configs.len(),
+        clock.elapsed().as_secs_f64(),
+        args.repeats,
+        args.time
+    );
+    for r in 0..args.repeats {
+        for c in &mut configs {
+            let m = measure(c, args.time);
+            c.results.push(m);
+        }
+        eprintln!("grainbox: repeat {}/{} done", r + 1, args.repeats);
+    }
+    let bare_speed = median(&configs[0].results.iter().map(|r| r.0).collect::<Vec<_>>());
+    let path = args.out.join("effects.csv");
+    let mut csv = std::io::BufWriter::new(std::fs::File::create(&path)?);
+    writeln!(csv, "{HEADER}")?;
+    println!(
+        "{:<24} {:<5} {:>12} {:>8} {:>10} {:>10} {:>8}",
+        "effect", "state", "sim s/wall s", "spread", "Mev/wall s", "ev/sim s", "vs bare"
+    );
+    for c in &configs {
+        let (speed, spread) = stats(&c.results.iter().map(|r| r.0).collect::<Vec<_>>());
+        let ev_wall = median(&c.results.iter().map(|r| r.1).collect::<Vec<_>>());
+        let ev_sim = median(&c.results.iter().map(|r| r.2).collect::<Vec<_>>());
+        let ratio = speed / bare_speed;
+        writeln!(
+            csv,
+            "{},{},{:.4},{:.4},{:.0},{:.0},{:.4},{},{}",
+            c.effect,
+            c.state,
+            speed,
+            spread,
+            ev_wall,
+            ev_sim,
+            ratio,
+            c.results.len(),
+            c.settings.join(" ")
+        )?;
+        println!(
+            "{:<24} {:<5} {:>12.2} {:>7.0}% {:>10.3} {:>10.0} {:>7.2}×",
+            c.effect,
+            c.state,
+            speed,
+            100.0 * spread,
+            ev_wall / 1e6,
+            ev_sim,
+            ratio
+        );
+    }
+    csv.flush()?;
+    let (_, bare_spread) = stats(&configs[0].results.iter().map(|r| r.0).collect::<Vec<_>>());
+    println!(
+        "bare engine: {bare_speed:.2} sim s per wall s, spread {:.0} % over {} repeats; \
+         'off' rows should be within that of 1.00×",
+        100.0 * bare_spread,
+        args.repeats
+    );
+    eprintln!(
+        "grainbox: bench effects took {:.0} s; wrote {}",
+        clock.elapsed().as_secs_f64(),
+        path.display()
+    );
+    Ok(())
+}

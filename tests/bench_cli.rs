@@ -1,0 +1,125 @@
+//! `grainbox bench effects` and `grainbox bench accuracy` write their files with the
+//! documented headers (tiny settings, so this runs in seconds in the dev profile).
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn out_dir(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn grainbox(args: &[&str]) -> std::process::Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_grainbox"))
+        .args(args)
+        .output()
+        .expect("grainbox runs");
+    assert!(
+        out.status.success(),
+        "grainbox {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+#[test]
+fn bench_effects_writes_effects_csv() {
+    let dir = out_dir("bench-effects");
+    let d = dir.to_str().expect("utf-8 path");
+    grainbox(&[
+        "bench",
+        "effects",
+        "--out",
+        d,
+        "--time",
+        "0.05",
+        "--repeats",
+        "1",
+        "--warmup",
+        "0.05",
+        "--n",
+        "100",
+    ]);
+    let csv = std::fs::read_to_string(dir.join("effects.csv")).expect("effects.csv");
+    let mut lines = csv.lines();
+    let header = lines.next().expect("header");
+    assert!(
+        header.starts_with("effect,state,sim_s_per_wall_s"),
+        "{header}"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(&rows[0][..2], &["none", "bare"]);
+    for effect in [
+        "gravity",
+        "disk-disk-inelasticity",
+        "side-wall-inelasticity",
+        "tilted-walls",
+        "piston-base",
+        "collapse-guards",
+        "friction",
+        "field-sampling",
+    ] {
+        for state in ["off", "on"] {
+            let row = rows
+                .iter()
+                .find(|r| r[0] == effect && r[1] == state)
+                .unwrap_or_else(|| panic!("no {effect},{state} row in\n{csv}"));
+            let speed: f64 = row[2].parse().expect("a number");
+            assert!(speed > 0.0, "{row:?}");
+        }
+    }
+}
+
+#[test]
+fn bench_accuracy_writes_csv_png_and_md() {
+    let dir = out_dir("bench-accuracy");
+    let d = dir.to_str().expect("utf-8 path");
+    grainbox(&[
+        "bench", "accuracy", "--out", d, "--scale", "0.005", "--set", "n=100",
+    ]);
+    let csv = std::fs::read_to_string(dir.join("accuracy.csv")).expect("accuracy.csv");
+    let mut lines = csv.lines();
+    let header = lines.next().expect("header");
+    assert!(
+        header.starts_with("knob,value,wall_time_s,error"),
+        "{header}"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    for knob in [
+        "averaging_time_s",
+        "sample_dt_s",
+        "grid_mm",
+        "tc_s",
+        "v_el_mm_s",
+        "friction_dt_s",
+    ] {
+        let n = rows.iter().filter(|r| r[0] == knob).count();
+        assert!(n >= 3, "{n} rows for {knob}");
+    }
+    assert_eq!(rows.iter().filter(|r| r[0] == "base").count(), 2);
+    for r in &rows {
+        let wall: f64 = r[2].parse().expect("a number");
+        assert!(wall >= 0.0, "{r:?}");
+    }
+    let png = std::fs::read(dir.join("accuracy.png")).expect("accuracy.png");
+    assert_eq!(&png[1..4], b"PNG");
+    let md = std::fs::read_to_string(dir.join("accuracy.md")).expect("accuracy.md");
+    assert!(md.contains("| knob | value | wall s | error |"), "{md}");
+}
+
+#[test]
+fn bad_bench_flags_exit_with_code_2() {
+    let out = Command::new(env!("CARGO_BIN_EXE_grainbox"))
+        .args(["bench", "effects", "--out", "/tmp/x", "--time", "0"])
+        .output()
+        .expect("grainbox runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--time"));
+    let out = Command::new(env!("CARGO_BIN_EXE_grainbox"))
+        .args(["bench", "accuracy", "--out", "/tmp/x", "--scale", "0"])
+        .output()
+        .expect("grainbox runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--scale"));
+}
