@@ -308,11 +308,21 @@ pub fn bench_effects(args: &EffectsArgs) -> Result<(), CliError> {
     }
     csv.flush()?;
     let (_, bare_spread) = stats(&configs[0].results.iter().map(|r| r.0).collect::<Vec<_>>());
+    // Gravity's off row changes the gas, so it is not a same-work comparison.
+    let worst_off = configs
+        .iter()
+        .filter(|c| c.state == "off" && c.effect != "gravity")
+        .map(|c| {
+            let m = median(&c.results.iter().map(|r| r.0).collect::<Vec<_>>());
+            (m / bare_speed - 1.0).abs()
+        })
+        .fold(0.0, f64::max);
     println!(
         "bare engine: {bare_speed:.2} sim s per wall s, spread {:.0} % over {} repeats; \
-         'off' rows should be within that of 1.00×",
+         'off' rows (but gravity's) differ from it by at most {:.1} %",
         100.0 * bare_spread,
-        args.repeats
+        args.repeats,
+        100.0 * worst_off
     );
     eprintln!(
         "grainbox: bench effects took {:.0} s; wrote {}",
