@@ -58,6 +58,10 @@ pub struct EffectsArgs {
     /// Number of disks (the paper scene has 2000; fewer for a quick check).
     #[arg(long, default_value_t = 2000)]
     pub n: usize,
+    /// Measure only the rows `EFFECT,STATE` (repeatable; e.g. `none,bare`), for
+    /// instruction counts under `valgrind --tool=callgrind --toggle-collect='*measure_one*'`.
+    #[arg(long, value_name = "EFFECT,STATE", hide = true)]
+    pub only: Vec<String>,
 }
 
 /// One effect of the table: its name, what switches it off and what switches it on, as
@@ -186,7 +190,8 @@ fn build(
 }
 
 /// One measurement: a clone of the warmed state run for `time` simulated seconds.
-fn measure(c: &Config, time: f64) -> (f64, f64, f64) {
+#[inline(never)]
+fn measure_one(c: &Config, time: f64) -> (f64, f64, f64) {
     let mut sim = c.sim.clone();
     let mut fields;
     let mut none = NoSampler;
@@ -248,13 +253,28 @@ pub fn bench_effects(args: &EffectsArgs) -> Result<(), CliError> {
     std::fs::create_dir_all(&args.out)
         .map_err(|e| CliError::Io(format!("cannot create {}: {e}", args.out.display())))?;
     let clock = Instant::now();
-    let mut configs = vec![build("none", "bare", &[], args)?];
+    let mut rows: Vec<(&'static str, &'static str, &[&'static str])> = vec![("none", "bare", &[])];
     for e in EFFECTS {
-        configs.push(build(e.name, "off", e.off, args)?);
-        configs.push(build(e.name, "on", e.on, args)?);
+        rows.push((e.name, "off", e.off));
+        rows.push((e.name, "on", e.on));
     }
-    configs.push(build("paper-scene", "on", PAPER, args)?);
-    configs.push(build("paper-scene-piston", "on", PAPER_PISTON, args)?);
+    rows.push(("paper-scene", "on", PAPER));
+    rows.push(("paper-scene-piston", "on", PAPER_PISTON));
+    let wanted = |effect: &str, state: &str| {
+        args.only.is_empty() || args.only.iter().any(|o| *o == format!("{effect},{state}"))
+    };
+    let mut configs = Vec::new();
+    for (effect, state, settings) in rows {
+        if wanted(effect, state) {
+            configs.push(build(effect, state, settings, args)?);
+        }
+    }
+    if configs.is_empty() {
+        return Err(CliError::BadInput(format!(
+            "--only {}: no such row (e.g. none,bare or friction,on)",
+            args.only.join(" ")
+        )));
+    }
     eprintln!(
         "grainbox: {} configurations warmed up ({:.0} s); measuring {} × {} s simulated each",
         configs.len(),
@@ -264,7 +284,7 @@ pub fn bench_effects(args: &EffectsArgs) -> Result<(), CliError> {
     );
     for r in 0..args.repeats {
         for c in &mut configs {
-            let m = measure(c, args.time);
+            let m = measure_one(c, args.time);
             c.results.push(m);
         }
         eprintln!("grainbox: repeat {}/{} done", r + 1, args.repeats);
