@@ -1,25 +1,35 @@
-//! `grainbox bench core`: speed of the event loop on fixed scenes (one core).
+//! `grainbox bench core`: speed of the event loop on fixed scenes (one core); the
+//! `effects` and `accuracy` suites live in their own modules.
 
 use std::time::Instant;
 
-use clap::{Args, ValueEnum};
+use clap::{Args, Subcommand};
 
 use super::CliError;
 use crate::sim::{BaseModel, SimParams, Simulation};
 
 /// Which benchmark.
-#[derive(Clone, Copy, Debug, ValueEnum)]
+#[derive(Subcommand, Debug)]
 pub enum Suite {
     /// Event-loop speed: dense elastic disks, the paper scene, scaling with N.
-    Core,
+    Core(CoreArgs),
+    /// What each effect costs on the paper scene, on and off: DIR/effects.csv.
+    Effects(super::bench_effects::EffectsArgs),
+    /// Error of the maps against wall time for every accuracy knob: DIR/accuracy.{csv,png,md}.
+    Accuracy(super::bench_accuracy::AccuracyArgs),
 }
 
 /// Flags of `grainbox bench`.
 #[derive(Args, Debug)]
 pub struct BenchArgs {
     /// The benchmark to run.
-    #[arg(value_enum)]
+    #[command(subcommand)]
     pub suite: Suite,
+}
+
+/// Flags of `grainbox bench core`.
+#[derive(Args, Debug)]
+pub struct CoreArgs {
     /// Wall seconds per measurement.
     #[arg(long, default_value_t = 3.0)]
     pub seconds: f64,
@@ -38,6 +48,16 @@ pub struct BenchArgs {
 enum Span {
     Seconds(f64),
     Events(u64),
+}
+
+/// The paper scene of the benchmarks: the width series' N = 2000 disks in a 720 mm wide
+/// box (2.78 layers at rest), otherwise the experiment's parameters.
+pub fn paper_scene() -> SimParams {
+    SimParams {
+        n: 2000,
+        lx: 720.0,
+        ..SimParams::default()
+    }
 }
 
 /// Dense elastic disks without gravity at packing fraction `nu` in a square box.
@@ -97,11 +117,11 @@ fn row(name: &str, m: &Measured) {
 
 /// Runs `grainbox bench`.
 pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
-    match args.suite {
-        Suite::Core => {
-            let span = match args.events {
+    match &args.suite {
+        Suite::Core(a) => {
+            let span = match a.events {
                 Some(n) => Span::Events(n),
-                None => Span::Seconds(args.seconds),
+                None => Span::Seconds(a.seconds),
             };
             const NAMES: [&str; 6] = [
                 "dense",
@@ -111,7 +131,7 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
                 "dense-1e5",
                 "queue",
             ];
-            if let Some(only) = &args.only
+            if let Some(only) = &a.only
                 && !NAMES.contains(&only.as_str())
             {
                 return Err(CliError::BadInput(format!(
@@ -119,18 +139,10 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
                     NAMES.join(", ")
                 )));
             }
-            core(span, args.only.as_deref())
+            core(span, a.only.as_deref())
         }
-    }
-}
-
-/// The paper scene of the speed targets: the experiment's driving in a box 720 mm wide
-/// with N = 2000.
-pub fn paper_scene() -> SimParams {
-    SimParams {
-        n: 2000,
-        lx: 720.0,
-        ..SimParams::default()
+        Suite::Effects(a) => super::bench_effects::bench_effects(a),
+        Suite::Accuracy(a) => super::bench_accuracy::bench_accuracy(a),
     }
 }
 

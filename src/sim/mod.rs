@@ -22,6 +22,7 @@ pub mod calendar;
 pub mod cells;
 mod changes;
 pub mod colormap;
+pub mod compare;
 pub mod counters;
 pub mod disk;
 pub mod dynamics;
