@@ -4,14 +4,7 @@
 //! their measured price.
 //!
 //! # "maps converged to ±x %"
-//! x is the larger of two medians over the valid cells (those with ≥ 25 disk-samples and
-//! defined errors, [`Fields::valid`]), each cell weighted by its disk-samples: the median
-//! of SE(ν)/ν and the median of SE(T)/T, where SE is the batch-means jackknife standard
-//! error of [`crate::sim::fields`]. So the cells that hold at least half of the disks
-//! seen are known to within ±x % (one standard error) in both maps. The weights keep the
-//! readout falling as 1/√t: the nearly empty cells high in the box, which become valid
-//! one by one as samples accumulate and each arrive with a large error, hardly move it
-//! (an unweighted median stays flat for minutes on the `experiment` scene).
+//! See [`Convergence`] (in the core, so that `grainbox run` reports the same figure).
 //!
 //! # Time to a target error
 //! In cumulative averaging the errors fall as 1/√(averaging time), so from x_now after
@@ -23,7 +16,8 @@ use egui::Color32;
 use serde::{Deserialize, Serialize};
 
 use super::state::FieldSettings;
-use crate::sim::fields::{DEFAULT_DT, Fields};
+pub use crate::sim::fields::Convergence;
+use crate::sim::fields::DEFAULT_DT;
 
 /// Target error of a fresh app, as a fraction (2 %).
 pub const DEFAULT_TARGET: f64 = 0.02;
@@ -49,65 +43,6 @@ impl Default for AccuracySettings {
         Self {
             stderr: false,
             target: DEFAULT_TARGET,
-        }
-    }
-}
-
-/// How converged a set of maps is (see the module doc). Errors are fractions (0.05 =
-/// 5 %), ∞ when there is no valid cell yet.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Convergence {
-    /// Median over valid cells of SE(ν)/ν, weighted by the cells' disk-samples.
-    pub nu: f64,
-    /// Median over valid cells of SE(T)/T, weighted by the cells' disk-samples.
-    pub t: f64,
-    /// Number of valid cells the medians are over.
-    pub cells: usize,
-}
-
-/// Weighted median of `(value, weight)` pairs: the smallest value such that the pairs
-/// at or below it hold at least half the total weight (∞ when empty or weightless).
-fn weighted_median(mut v: Vec<(f64, f64)>) -> f64 {
-    let total: f64 = v.iter().map(|p| p.1).sum();
-    if total.is_nan() || total <= 0.0 {
-        return f64::INFINITY;
-    }
-    v.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut sum = 0.0;
-    for (x, w) in v {
-        sum += w;
-        if sum >= 0.5 * total {
-            return x;
-        }
-    }
-    f64::INFINITY
-}
-
-impl Convergence {
-    /// The convergence of `f`.
-    pub fn of(f: &Fields) -> Self {
-        let valid: Vec<usize> = (0..f.valid.len()).filter(|&c| f.valid[c]).collect();
-        let ratios = |value: &[f64], err: &[f64]| {
-            valid
-                .iter()
-                .filter(|&&c| value[c] > 0.0 && err[c].is_finite())
-                .map(|&c| (err[c] / value[c], f.samples[c]))
-                .collect()
-        };
-        Self {
-            nu: weighted_median(ratios(&f.nu, &f.stderr_nu)),
-            t: weighted_median(ratios(&f.temperature, &f.stderr_t)),
-            cells: valid.len(),
-        }
-    }
-
-    /// The readout "maps converged to ±x %": the larger of the two medians, a fraction
-    /// (∞ before any cell is valid).
-    pub fn overall(&self) -> f64 {
-        if self.cells == 0 {
-            f64::INFINITY
-        } else {
-            self.nu.max(self.t)
         }
     }
 }
@@ -540,35 +475,5 @@ mod tests {
         assert!((error_unit(5.0) - 0.5).abs() < 1e-12);
         assert!((error_at(error_unit(2.0)) - 2.0).abs() < 1e-9);
         assert_ne!(error_colour(1.0), error_colour(20.0));
-    }
-
-    #[test]
-    fn the_median_is_weighted_by_samples() {
-        assert_eq!(
-            weighted_median(vec![(0.5, 1.0), (0.01, 10.0), (0.2, 1.0)]),
-            0.01
-        );
-        assert_eq!(weighted_median(vec![(0.5, 10.0), (0.01, 1.0)]), 0.5);
-        assert!(weighted_median(Vec::new()).is_infinite());
-    }
-
-    #[test]
-    fn convergence_takes_the_worse_map() {
-        let f = Fields {
-            samples: vec![100.0, 100.0, 100.0],
-            nu: vec![0.1, 0.2, 0.3],
-            stderr_nu: vec![0.001, 0.002, 0.3],
-            temperature: vec![100.0, 100.0, 100.0],
-            stderr_t: vec![3.0, 5.0, 4.0],
-            valid: vec![true, true, false],
-            ..Fields::default()
-        };
-        let c = Convergence::of(&f);
-        assert_eq!(c.cells, 2);
-        // Equal weights: the lower of the two middle values.
-        assert!((c.nu - 0.01).abs() < 1e-12);
-        assert!((c.t - 0.03).abs() < 1e-12);
-        assert_eq!(c.overall(), c.t);
-        assert!(Convergence::of(&Fields::default()).overall().is_infinite());
     }
 }

@@ -11,21 +11,8 @@ use super::accuracy::{Convergence, Preset};
 use super::maps::MapKind;
 use super::readouts::world_readouts;
 use super::state::Settings;
+use super::tests::{harness, small_paused};
 use crate::sim::fields::Averaging;
-
-fn small_paused() -> Settings {
-    let mut s = Settings::default();
-    s.params.n = 200;
-    s.running = false;
-    s
-}
-
-fn harness(query: &str, saved: Settings) -> Harness<'static, GrainboxApp> {
-    let query = query.to_owned();
-    Harness::builder()
-        .with_size(egui::vec2(1400.0, 900.0))
-        .build_eframe(move |_cc| GrainboxApp::from_query(&query, saved))
-}
 
 /// Advances A (and B) to simulated time `t` and refreshes the maps, as running would.
 fn advance(h: &mut Harness<'static, GrainboxApp>, t: f64) {

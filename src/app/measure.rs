@@ -6,7 +6,6 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use web_time::{Duration, Instant};
 
-use super::accuracy::Convergence;
 use super::state::FieldSettings;
 use crate::sim::Simulation;
 use crate::sim::analysis::{Convection, convection};
@@ -50,7 +49,6 @@ impl Snapshot {
             "sim_time": self.sim_time,
             "span": self.fields.span,
             "relative_error": self.fields.relative_error(),
-            "converged": finite(Convergence::of(&self.fields).overall()),
             "nx": self.fields.nx,
             "ny": self.fields.ny,
             "cells": c.cells,

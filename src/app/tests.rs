@@ -8,14 +8,16 @@ use egui_kittest::kittest::Queryable as _;
 use super::GrainboxApp;
 use super::state::Settings;
 
-fn small_paused() -> Settings {
+/// Settings of a small paused app (N = 200), for tests.
+pub(super) fn small_paused() -> Settings {
     let mut s = Settings::default();
     s.params.n = 200;
     s.running = false;
     s
 }
 
-fn harness(query: &str, saved: Settings) -> Harness<'static, GrainboxApp> {
+/// A headless app (no GPU) for `query` over `saved` settings, 1400 × 900 points.
+pub(super) fn harness(query: &str, saved: Settings) -> Harness<'static, GrainboxApp> {
     let query = query.to_owned();
     Harness::builder()
         .with_size(egui::vec2(1400.0, 900.0))

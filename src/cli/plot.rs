@@ -29,6 +29,29 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
 }
 
+/// A 5 × 5 point marker centred on (x, y), pixels.
+pub fn marker(img: &mut RgbImage, x: f64, y: f64, colour: [u8; 3]) {
+    for dx in -2..=2 {
+        for dy in -2..=2 {
+            put(img, x as i64 + dx, y as i64 + dy, colour);
+        }
+    }
+}
+
+/// A legend entry with its top-left corner at (x, y), pixels: a short line in `colour`,
+/// then `label`.
+pub fn legend_entry(img: &mut RgbImage, x: i64, y: i64, label: &str, colour: [u8; 3]) {
+    line(
+        img,
+        x as f64,
+        (y + 5) as f64,
+        (x + 20) as f64,
+        (y + 5) as f64,
+        colour,
+    );
+    text(img, x + 26, y, label, colour);
+}
+
 /// Decade range [10^lo, 10^hi] covering `v` (at least one decade).
 fn decades(v: impl Iterator<Item = f64>) -> (i32, i32) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -135,23 +158,10 @@ pub fn loglog(
         }
         for q in &p {
             let (px, py) = to(q.0, q.1);
-            for dx in -2..=2 {
-                for dy in -2..=2 {
-                    put(&mut img, px as i64 + dx, py as i64 + dy, col);
-                }
-            }
+            marker(&mut img, px, py, col);
         }
         let ly = t as i64 + 10 + k as i64 * (CHAR_H as i64 + 10);
-        let lx = (l + pw + 20.0) as i64;
-        line(
-            &mut img,
-            lx as f64,
-            (ly + 5) as f64,
-            (lx + 20) as f64,
-            (ly + 5) as f64,
-            col,
-        );
-        text(&mut img, lx + 26, ly, &s.label, col);
+        legend_entry(&mut img, (l + pw + 20.0) as i64, ly, &s.label, col);
     }
     img.save(path)
         .map_err(|e| CliError::Io(format!("cannot write {}: {e}", path.display())))

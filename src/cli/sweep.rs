@@ -15,8 +15,9 @@ use rayon::prelude::*;
 use serde_json::json;
 
 use super::fields_out::{
-    CHAR_H, CHAR_W, convection_json, fields_json, fmt_num, line, put, text, write_pngs,
+    CHAR_H, CHAR_W, convection_json, fields_json, fmt_num, line, text, write_pngs,
 };
+use super::plot::{COLOURS, legend_entry, marker};
 use super::run::split_grid;
 use super::{CliError, apply_sets};
 use crate::sim::analysis::{Convection, convection};
@@ -328,16 +329,6 @@ fn nice_step(max: f64) -> f64 {
     nice * p
 }
 
-/// Line colours of the series.
-const SERIES: [[u8; 3]; 6] = [
-    [230, 80, 60],
-    [60, 150, 230],
-    [90, 200, 90],
-    [230, 190, 50],
-    [190, 90, 220],
-    [240, 240, 240],
-];
-
 /// width_vs_v0sq.png: roll width (mm, ± jackknife error) against v0² (mm²/s²), one line
 /// per g_eff. Members without a significant roll are left out.
 fn plot_widths(path: &Path, rows: &[Row]) -> Result<(), CliError> {
@@ -408,7 +399,7 @@ fn plot_widths(path: &Path, rows: &[Row]) -> Result<(), CliError> {
         );
     }
     for (k, &g) in gs.iter().enumerate() {
-        let col = SERIES[k % SERIES.len()];
+        let col = COLOURS[k % COLOURS.len()];
         let mut series: Vec<&(f64, f64, f64, f64)> = pts
             .iter()
             .filter(|p| (p.0 - g).abs() < 1e-9 * g.abs().max(1.0))
@@ -425,24 +416,11 @@ fn plot_widths(path: &Path, rows: &[Row]) -> Result<(), CliError> {
             line(&mut img, px, lo, px, hi, col);
             line(&mut img, px - 3.0, lo, px + 3.0, lo, col);
             line(&mut img, px - 3.0, hi, px + 3.0, hi, col);
-            for dx in -2..=2 {
-                for dy in -2..=2 {
-                    put(&mut img, px as i64 + dx, py as i64 + dy, col);
-                }
-            }
+            marker(&mut img, px, py, col);
         }
-        // Legend.
         let ly = t as i64 + 10 + k as i64 * (CHAR_H as i64 + 8);
-        let lx = (l + pw + 20.0) as i64;
-        line(
-            &mut img,
-            lx as f64,
-            (ly + 5) as f64,
-            (lx + 20) as f64,
-            (ly + 5) as f64,
-            col,
-        );
-        text(&mut img, lx + 26, ly, &format!("G={}", fmt_num(g)), col);
+        let label = format!("G={}", fmt_num(g));
+        legend_entry(&mut img, (l + pw + 20.0) as i64, ly, &label, col);
     }
     img.save(path)
         .map_err(|e| CliError::Io(format!("cannot write {}: {e}", path.display())))

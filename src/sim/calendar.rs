@@ -344,12 +344,11 @@ impl CalendarQueue {
         let last = self.heap.pop().expect("entry in the heap");
         if i < self.heap.len() {
             self.put(i, last);
-            self.sift_up(i);
-            let j = match self.place[last as usize] {
-                Place::Heap(j) => j as usize,
-                _ => i,
-            };
-            self.sift_down(j);
+            if i > 0 && self.key((i - 1) / 2) > self.key(i) {
+                self.sift_up(i);
+            } else {
+                self.sift_down(i);
+            }
         }
     }
 
