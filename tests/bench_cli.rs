@@ -1,5 +1,6 @@
-//! `grainbox bench effects` and `grainbox bench accuracy` write their files with the
-//! documented headers (tiny settings, so this runs in seconds in the dev profile).
+//! `grainbox bench core` prints its event mix, and `grainbox bench effects` and
+//! `grainbox bench accuracy` write their files with the documented headers (tiny settings,
+//! so this runs in seconds in the dev profile).
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -122,4 +123,50 @@ fn bad_bench_flags_exit_with_code_2() {
         .expect("grainbox runs");
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--scale"));
+}
+
+/// `bench core` prints each scene's event mix, and for the paper scene the event rate that
+/// 500 simulated s per wall s would take: its events per simulated second × 500.
+#[test]
+fn bench_core_prints_the_event_mix_and_what_the_target_takes() {
+    let out = grainbox(&["bench", "core", "--only", "paper", "--events", "20000"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut lines = text.lines();
+    let header = lines.next().expect("a header");
+    for column in [
+        "Mev/s",
+        "Mcoll/s",
+        "sim s/wall s",
+        "ev/sim s",
+        "cell%",
+        "stale%",
+    ] {
+        assert!(header.contains(column), "{header}");
+    }
+    let row = lines.next().expect("the paper row");
+    assert!(row.starts_with("paper scene"), "{row}");
+    let numbers: Vec<f64> = row
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    let [.., per_sim_s, cell, stale] = numbers[..] else {
+        panic!("{row}");
+    };
+    // The dilute paper scene is dominated by cell crossings, and its events per
+    // simulated second are set by the physics (tens of thousands), not the machine.
+    assert!(cell > 50.0 && cell < 100.0, "{row}");
+    assert!((0.0..50.0).contains(&stale), "{row}");
+    assert!(per_sim_s > 1e4 && per_sim_s < 1e6, "{row}");
+    let need = lines.next().expect("the target line");
+    let m: Vec<f64> = need
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    assert_eq!(m.len(), 3, "{need}");
+    assert_eq!(m[0], 500.0, "{need}");
+    assert!(
+        (m[1] - per_sim_s * 500.0 / 1e6).abs() < 0.1 + 0.01 * m[1],
+        "{need}"
+    );
+    assert!(m[2] < m[1], "{need}");
 }

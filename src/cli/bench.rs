@@ -77,9 +77,18 @@ pub fn dense_elastic(n: usize, nu: f64) -> SimParams {
 }
 
 struct Measured {
+    /// Events per wall second.
     events: f64,
+    /// Disk-disk collisions per wall second.
     collisions: f64,
+    /// Simulated seconds per wall second.
     sim_per_wall: f64,
+    /// Events per simulated second.
+    per_sim_s: f64,
+    /// Fraction of the events that were cell crossings.
+    cell: f64,
+    /// Fraction of the events found stale.
+    stale: f64,
 }
 
 /// Runs `sim` for `span` after a short warm-up.
@@ -99,20 +108,35 @@ fn measure(sim: &mut Simulation, span: Span) -> Measured {
     }
     let wall = clock.elapsed().as_secs_f64();
     let c = *sim.counters();
+    let events = (c.total() - c0.total()) as f64;
+    let span = sim.time() - t0;
     Measured {
-        events: (c.total() - c0.total()) as f64 / wall,
+        events: events / wall,
         collisions: (c.disk_disk - c0.disk_disk) as f64 / wall,
-        sim_per_wall: (sim.time() - t0) / wall,
+        sim_per_wall: span / wall,
+        per_sim_s: events / span,
+        cell: (c.cell - c0.cell) as f64 / events.max(1.0),
+        stale: (c.stale - c0.stale) as f64 / events.max(1.0),
     }
 }
 
 fn row(name: &str, m: &Measured) {
     println!(
-        "{name:<44} {:>9.3} {:>9.3} {:>12.1}",
+        "{name:<44} {:>9.3} {:>9.3} {:>12.1} {:>12.0} {:>6.1} {:>6.1}",
         m.events / 1e6,
         m.collisions / 1e6,
-        m.sim_per_wall
+        m.sim_per_wall,
+        m.per_sim_s,
+        100.0 * m.cell,
+        100.0 * m.stale
     );
+}
+
+/// What `target` simulated seconds per wall second would take on a scene measured as `m`:
+/// its events per simulated second times the target, with and without the cell crossings.
+fn needed(m: &Measured, target: f64) -> (f64, f64) {
+    let all = m.per_sim_s * target;
+    (all, all * (1.0 - m.cell))
 }
 
 /// Runs `grainbox bench`.
@@ -150,8 +174,8 @@ fn core(span: Span, only: Option<&str>) -> Result<(), CliError> {
     let new = |p: SimParams| Simulation::new(p, 1).map_err(|e| CliError::BadInput(e.to_string()));
     let wanted = |name: &str| only.is_none_or(|o| o == name);
     println!(
-        "{:<44} {:>9} {:>9} {:>12}",
-        "scene", "Mev/s", "Mcoll/s", "sim s/wall s"
+        "{:<44} {:>9} {:>9} {:>12} {:>12} {:>6} {:>6}",
+        "scene", "Mev/s", "Mcoll/s", "sim s/wall s", "ev/sim s", "cell%", "stale%"
     );
     if wanted("dense") {
         let mut dense = new(dense_elastic(10_000, 0.5))?;
@@ -160,7 +184,14 @@ fn core(span: Span, only: Option<&str>) -> Result<(), CliError> {
     if wanted("paper") {
         let mut sim = new(paper_scene())?;
         sim.advance(5.0);
-        row("paper scene N=2000 lx=720", &measure(&mut sim, span));
+        let m = measure(&mut sim, span);
+        row("paper scene N=2000 lx=720", &m);
+        let (all, no_cells) = needed(&m, 500.0);
+        println!(
+            "  500 sim s/wall s (target) would take {:.1} M events/s, {:.1} M without cell crossings",
+            all / 1e6,
+            no_cells / 1e6
+        );
     }
     if wanted("experiment") {
         let mut sim = new(SimParams::default())?;

@@ -3,8 +3,10 @@
 use super::cells::NONE;
 
 /// One disk: its state at its own local time `t` (each disk is updated only at its own
-/// events), its collision counter and its links in the cell list. 64 bytes.
+/// events), its collision counter and its links in the cell list. 64 bytes, aligned to
+/// a cache line: a pair test touches exactly one line per neighbour.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(align(64))]
 pub struct Disk {
     /// Centre x at time `t`, mm.
     pub x: f64,
