@@ -373,3 +373,55 @@ fn map_error_is_zero_for_itself_and_noise_for_a_twin() {
         );
     }
 }
+
+/// The stated errors are honest in a driven, convecting gas too (where no exact answer
+/// exists): over 8 independent seeds of `experiment`, each cell's jackknife error (rms over
+/// the seeds) matches the spread of its 8 values, as a median over the cells where every
+/// seed's cell is valid. (Measured with 12 seeds on the CLI: 0.93 for ν, 0.92 for T after
+/// 10 s; 1.00 for both after 60 s.)
+#[test]
+fn errors_match_the_spread_across_seeds_in_a_convecting_gas() {
+    const SEEDS: u64 = 8;
+    let runs: Vec<Fields> = std::thread::scope(|s| {
+        let handles: Vec<_> = (1..=SEEDS)
+            .map(|seed| {
+                s.spawn(move || {
+                    let p = scenes::find("experiment").expect("scene").params;
+                    let mut sim = Simulation::new(p, seed).expect("sim");
+                    sim.advance(15.0);
+                    let mut sampler = FieldSampler::new(&sim, FieldConfig::default());
+                    run(&mut sim, &mut sampler, 10.0);
+                    sampler.fields()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("run"))
+            .collect()
+    });
+    let cells = runs[0].nx * runs[0].ny;
+    let ratio = |value: fn(&Fields) -> &Vec<f64>, se: fn(&Fields) -> &Vec<f64>| {
+        let mut r: Vec<f64> = (0..cells)
+            .filter(|&c| runs.iter().all(|f| f.valid[c] && value(f)[c] > 0.0))
+            .map(|c| {
+                let n = runs.len() as f64;
+                let mean = runs.iter().map(|f| value(f)[c]).sum::<f64>() / n;
+                let var = runs
+                    .iter()
+                    .map(|f| (value(f)[c] - mean).powi(2))
+                    .sum::<f64>()
+                    / (n - 1.0);
+                let jk = (runs.iter().map(|f| se(f)[c].powi(2)).sum::<f64>() / n).sqrt();
+                jk / var.sqrt()
+            })
+            .collect();
+        assert!(r.len() > 100, "only {} cells", r.len());
+        r.sort_by(f64::total_cmp);
+        r[r.len() / 2]
+    };
+    let nu = ratio(|f| &f.nu, |f| &f.stderr_nu);
+    let t = ratio(|f| &f.temperature, |f| &f.stderr_t);
+    assert!((0.75..1.3).contains(&nu), "jackknife / spread for ν: {nu}");
+    assert!((0.75..1.3).contains(&t), "jackknife / spread for T: {t}");
+}

@@ -37,7 +37,10 @@
 //! is a delete-one-batch jackknife (Busing, Meijer & van der Leeden 1999, for unequal
 //! batch lengths) of the estimator itself, so ratios (u = Σv/Σ1, T) and derived
 //! quantities (ψ, intensities) are handled without linearisation. Errors from runs
-//! shorter than ~10 correlation times are underestimated.
+//! shorter than ~10 correlation times are underestimated: on `experiment` (12 seeds,
+//! 20 s warm-up) the median ratio of jackknife error to seed-to-seed spread over the
+//! valid cells was 0.93 (ν) and 0.92 (T) after 10 s and 1.00 for both after 60 s (u:
+//! 1.13 and 1.24, conservative).
 //!
 //! # Validity
 //! A cell is `valid` when its accessible area is at least [`MIN_AREA_FRACTION`] of a
