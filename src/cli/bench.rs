@@ -122,10 +122,15 @@ fn measure(sim: &mut Simulation, span: Span) -> Measured {
 
 fn row(name: &str, m: &Measured) {
     println!(
-        "{name:<44} {:>9.3} {:>9.3} {:>12.1} {:>12.0} {:>6.1} {:>6.1}",
+        "{name:<44} {:>9.3} {:>9.3} {:>12} {:>12.0} {:>6.1} {:>6.1}",
         m.events / 1e6,
         m.collisions / 1e6,
-        m.sim_per_wall,
+        // Three significant figures below 10 (N = 10⁵ runs at ~0.05).
+        if m.sim_per_wall < 10.0 {
+            format!("{:.3}", m.sim_per_wall)
+        } else {
+            format!("{:.1}", m.sim_per_wall)
+        },
         m.per_sim_s,
         100.0 * m.cell,
         100.0 * m.stale
