@@ -83,8 +83,6 @@ struct Measured {
     collisions: f64,
     /// Simulated seconds per wall second.
     sim_per_wall: f64,
-    /// Events per simulated second.
-    per_sim_s: f64,
     /// Fraction of the events that were cell crossings.
     cell: f64,
     /// Fraction of the events found stale.
@@ -114,9 +112,22 @@ fn measure(sim: &mut Simulation, span: Span) -> Measured {
         events: events / wall,
         collisions: (c.disk_disk - c0.disk_disk) as f64 / wall,
         sim_per_wall: span / wall,
-        per_sim_s: events / span,
         cell: (c.cell - c0.cell) as f64 / events.max(1.0),
         stale: (c.stale - c0.stale) as f64 / events.max(1.0),
+    }
+}
+
+impl Measured {
+    /// Events per simulated second.
+    fn per_sim_s(&self) -> f64 {
+        self.events / self.sim_per_wall
+    }
+
+    /// What `target` simulated seconds per wall second would take: events per wall
+    /// second, with and without the cell crossings.
+    fn needed(&self, target: f64) -> (f64, f64) {
+        let all = self.per_sim_s() * target;
+        (all, all * (1.0 - self.cell))
     }
 }
 
@@ -131,17 +142,10 @@ fn row(name: &str, m: &Measured) {
         } else {
             format!("{:.1}", m.sim_per_wall)
         },
-        m.per_sim_s,
+        m.per_sim_s(),
         100.0 * m.cell,
         100.0 * m.stale
     );
-}
-
-/// What `target` simulated seconds per wall second would take on a scene measured as `m`:
-/// its events per simulated second times the target, with and without the cell crossings.
-fn needed(m: &Measured, target: f64) -> (f64, f64) {
-    let all = m.per_sim_s * target;
-    (all, all * (1.0 - m.cell))
 }
 
 /// Runs `grainbox bench`.
@@ -191,7 +195,7 @@ fn core(span: Span, only: Option<&str>) -> Result<(), CliError> {
         sim.advance(5.0);
         let m = measure(&mut sim, span);
         row("paper scene N=2000 lx=720", &m);
-        let (all, no_cells) = needed(&m, 500.0);
+        let (all, no_cells) = m.needed(500.0);
         println!(
             "  500 sim s/wall s (target) would take {:.1} M events/s, {:.1} M without cell crossings",
             all / 1e6,
