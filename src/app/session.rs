@@ -355,6 +355,7 @@ impl Session {
                 worlds.push(b);
             }
             report = self.stepper.step(&mut worlds, &targets, budget, clock);
+            self.notice_stalls();
         } else {
             self.a.target = None;
             if let Some(b) = &mut self.b {
@@ -381,6 +382,20 @@ impl Session {
             self.window.sim_start = self.a.sim.time();
         }
         report
+    }
+
+    /// A notice, once, for each simulation whose clock stopped (the core stalled): it stays
+    /// paused until a parameter change or a restart.
+    fn notice_stalls(&mut self) {
+        let worlds = std::iter::once(("A", &self.a)).chain(self.b.as_ref().map(|b| ("B", b)));
+        for (name, w) in worlds {
+            if let Some(stall) = w.sim.stall() {
+                let msg = format!("{name}: {stall}; paused until a change or a restart");
+                if !self.notices.contains(&msg) {
+                    self.notices.push(msg);
+                }
+            }
+        }
     }
 
     /// Whether the app races: some simulation has no ready picture yet (it settles or

@@ -144,10 +144,12 @@ impl Chunked for World {
         self.sim.time()
     }
 
+    /// A simulation that will never have another event, or that stalled (the core then
+    /// refuses to run it until a parameter change: it stays paused), is done too.
     fn run_chunk(&mut self, t_end: f64, max_events: u64) -> (u64, bool) {
         let before = self.sim.counters().total();
         let end = self.sim.run(t_end, max_events, self.measure.sampler_mut());
         let events = self.sim.counters().total().saturating_sub(before);
-        (events, end == RunEnd::Time)
+        (events, end != RunEnd::Events)
     }
 }

@@ -102,7 +102,9 @@ fn measure(sim: &mut Simulation, span: Span) -> Measured {
                 sim.run_events(chunk);
             }
         }
-        Span::Events(n) => sim.run_events(n),
+        Span::Events(n) => {
+            sim.run_events(n);
+        }
     }
     let wall = clock.elapsed().as_secs_f64();
     let c = *sim.counters();

@@ -75,6 +75,10 @@ pub fn main() -> ExitCode {
             eprintln!("grainbox: {msg}");
             ExitCode::FAILURE
         }
+        Err(CliError::Stalled(msg)) => {
+            eprintln!("grainbox: error: {msg}");
+            ExitCode::FAILURE
+        }
     }
 }
 
@@ -85,6 +89,18 @@ pub enum CliError {
     BadInput(String),
     /// Could not write output (exit code 1).
     Io(String),
+    /// The simulation stalled: its clock stopped (exit code 1; the stall detector's
+    /// message).
+    Stalled(String),
+}
+
+/// `Err` when `end` says the run stopped because `sim` stalled.
+pub fn check_run(sim: &grainbox_core::Simulation, end: grainbox_core::RunEnd) -> Result<(), CliError> {
+    match (end, sim.stall()) {
+        (grainbox_core::RunEnd::Stalled, Some(stall)) => Err(CliError::Stalled(stall.to_string())),
+        (grainbox_core::RunEnd::Stalled, None) => Err(CliError::Stalled("the simulation stalled".into())),
+        _ => Ok(()),
+    }
 }
 
 impl From<std::io::Error> for CliError {

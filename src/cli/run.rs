@@ -118,7 +118,8 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         .map_err(|e| CliError::Io(format!("cannot create {}: {e}", args.out.display())))?;
 
     if args.warmup > 0.0 {
-        sim.advance(args.warmup);
+        let end = sim.advance(args.warmup);
+        super::check_run(&sim, end)?;
     }
     sim.enable_observables();
     sim.reset_measurements();
@@ -142,15 +143,12 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             a: &mut sampler,
             b: &mut field_sampler,
         };
-        match (args.time, args.events) {
-            (Some(t), _) => {
-                sim.run(t0 + t, u64::MAX, &mut both);
-            }
-            (None, Some(n)) => {
-                sim.run(f64::INFINITY, n, &mut both);
-            }
+        let end = match (args.time, args.events) {
+            (Some(t), _) => sim.run(t0 + t, u64::MAX, &mut both),
+            (None, Some(n)) => sim.run(f64::INFINITY, n, &mut both),
             (None, None) => unreachable!("clap requires --time or --events"),
-        }
+        };
+        super::check_run(&sim, end)?;
     }
     let wall = clock.elapsed().as_secs_f64();
     let fields = field_sampler.fields();

@@ -120,7 +120,8 @@ fn measure(
     let mut sim = Simulation::new(params, seed).map_err(|e| CliError::BadInput(e.to_string()))?;
     let clock = Instant::now();
     if warmup > 0.0 {
-        sim.advance(warmup);
+        let end = sim.advance(warmup);
+        super::check_run(&sim, end)?;
     }
     let mut sampler = FieldSampler::new(
         &sim,
@@ -131,7 +132,8 @@ fn measure(
         },
     );
     let t0 = sim.time();
-    sim.run(t0 + time, u64::MAX, &mut sampler);
+    let end = sim.run(t0 + time, u64::MAX, &mut sampler);
+    super::check_run(&sim, end)?;
     let fields = sampler.fields();
     let conv = convection(&fields, sim.geometry());
     Ok((

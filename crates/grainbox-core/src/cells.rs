@@ -58,8 +58,11 @@ pub struct CellGrid {
     pub nx: usize,
     /// Number of rows.
     pub ny: usize,
-    /// First disk in each cell, row-major (`cy * nx + cx`), or [`NONE`].
+    /// First disk in flight in each cell, row-major (`cy * nx + cx`), or [`NONE`].
     pub head: Vec<u32>,
+    /// First disk at rest in each cell (see `resting.rs`), or [`NONE`]: a list of its
+    /// own, so that a gas with none pays nothing for them on the pair-search path.
+    pub rest_head: Vec<u32>,
     /// Which locals a disk in each cell can touch before it leaves the cell: bit k for
     /// local k of the scene's [`Locals`].
     pub near: Vec<u8>,
@@ -86,6 +89,7 @@ impl CellGrid {
             nx,
             ny,
             head: vec![NONE; nx * ny],
+            rest_head: vec![NONE; nx * ny],
             near: vec![0; nx * ny],
         };
         grid.mark_near(locals);

@@ -3,7 +3,7 @@
 //! that leaves the simulation exactly as it was.
 //!
 //! - Gravity, driving, restitutions, guards, friction: applied at once (all disks are
-//!   brought to the current time and re-predicted).
+//!   brought to the current time, those at rest set flying, and all re-predicted).
 //! - The piston keeps its height continuous: a new frequency or amplitude picks the phase
 //!   that keeps the piston where it is ([`Base::phase0_after`]). When that is impossible
 //!   without the piston jumping up into the disks, the change waits
@@ -182,6 +182,8 @@ impl Simulation {
     /// clone.
     fn apply(&mut self, p: SimParams) -> Result<(), ParamError> {
         self.sync_all();
+        // Disks at rest take off with the base's velocity: the base may change under them.
+        self.wake_all();
         let geom = BoxGeometry::new(&p);
         let mut rng = self.rng.clone();
         let phase0 = Base::phase0_after(self.effects.base(), &p, self.now);

@@ -62,42 +62,140 @@ pub fn pair_contact_time(dx: f64, dy: f64, dvx: f64, dvy: f64, sigma_sq: f64) ->
     c / (-b + disc.sqrt())
 }
 
-/// The first time in `[0, t_max]` at which `h` closes (h ≤ `tolerance` while not
-/// increasing), for a function that starts with `h(0) ≥ 0` and whose second derivative is bounded by `curvature` (|h''| ≤ curvature),
-/// found by conservative advancement: each step goes to the earliest time the bound
-/// allows a root, so no root is ever skipped; near a root the steps become Newton steps
-/// from the left. Returns [`NEVER`] when `h` stays positive up to `t_max`.
+/// A gap function's value and first two derivatives at one time: (h, h′, h″).
+pub type Gap = (f64, f64, f64);
+
+/// Whether a gap (h, h′, h″) with h″ ≥ −`curvature` closes now, as [`first_root_bounded`]
+/// judges it: it touches (h ≤ `tolerance`) and either approaches (h′ < 0) or is pressed
+/// shut (h″ < 0 and h′ too small to open it by more than the bend closes it over the
+/// search's shortest step: a disk sliding along a support that gravity presses it onto).
+#[inline]
+pub fn closes((h, slope, bend): Gap, curvature: f64, tolerance: f64) -> bool {
+    h <= tolerance
+        && (slope < 0.0 || (bend < 0.0 && slope < -0.5 * bend * min_step(curvature, tolerance)))
+}
+
+/// The shortest step of [`first_root_bounded`], s: over it a gap can fall by at most the
+/// tolerance.
+#[inline]
+fn min_step(curvature: f64, tolerance: f64) -> f64 {
+    (2.0 * tolerance / curvature.max(1e-300)).sqrt()
+}
+
+/// What [`first_root_bounded`] found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Found {
+    /// The gap closes at this time ([`closes`]).
+    Root(f64),
+    /// The gap stays open over the whole span.
+    Clear,
+    /// The step budget ran out at this time, before any root: a safe time to look again
+    /// from (the gap is still open there).
+    Budget(f64),
+}
+
+/// The first time in `span` at which a gap `h` closes, for a gap whose second derivative
+/// is bounded below (h″ ≥ −`curvature`), by conservative advancement: each step goes to
+/// the earliest time the bound allows a root, so no root is ever skipped (near a root the
+/// steps become Newton steps from the left). A gap that touches (h ≤ `tolerance`) but
+/// opens is stepped over by at least √(2·tolerance/curvature), over which it can fall by
+/// at most the tolerance: no closing deeper than the tolerance is missed, and a gap
+/// pressed shut is a root ([`closes`]), so an overlap never deepens step by step.
+/// Each step costs one unit of `budget`; when it runs out the search stops with
+/// [`Found::Budget`], never with a time that is not a root.
 ///
-/// `h_and_slope(t)` returns `(h(t), h'(t))`.
+/// `gap(t)` returns `(h, h′, h″)` at time t.
 pub fn first_root_bounded(
-    mut h_and_slope: impl FnMut(f64) -> (f64, f64),
+    mut gap: impl FnMut(f64) -> Gap,
     curvature: f64,
-    t_max: f64,
+    span: (f64, f64),
     tolerance: f64,
-) -> f64 {
+    budget: &mut u32,
+) -> Found {
     let m = curvature.max(1e-300);
-    let mut t = 0.0;
-    for _ in 0..10_000 {
-        let (h, slope) = h_and_slope(t);
-        if h <= tolerance && slope <= 0.0 {
-            return t;
+    let min_step = min_step(m, tolerance);
+    let (mut t, end) = span;
+    loop {
+        let (h, slope, bend) = gap(t);
+        if !(h.is_finite() && slope.is_finite()) {
+            return Found::Clear;
         }
-        // Lower bound h + slope·s − m s²/2 first reaches 0 at s (a touching contact that
-        // is opening counts as h = 0):
-        let h = h.max(0.0);
-        let disc = slope * slope + 2.0 * m * h;
-        let s = if slope < 0.0 {
-            2.0 * h / (-slope + disc.sqrt())
+        if closes((h, slope, bend), m, tolerance) {
+            return Found::Root(t);
+        }
+        // The lower bound h + slope·s − m s²/2 first reaches 0 at s (a touching gap that
+        // opens counts as h = 0).
+        let hp = h.max(0.0);
+        let disc = slope * slope + 2.0 * m * hp;
+        let mut step = if slope < 0.0 {
+            2.0 * hp / (-slope + disc.sqrt())
         } else {
             (slope + disc.sqrt()) / m
         };
-        t += s;
-        if t > t_max {
-            return NEVER;
+        if h <= tolerance {
+            step = step.max(min_step);
         }
+        t += step;
+        if t > end {
+            return Found::Clear;
+        }
+        if *budget == 0 {
+            return Found::Budget(t);
+        }
+        *budget -= 1;
     }
-    // Pathological grazing: give back the time reached; h there is tiny and positive.
-    t
+}
+
+/// The times t ≥ 0 at which p(t) = p0 + v·t − g·t²/2 (g ≥ 0: a parabola opening
+/// downwards, or a line) lies in [lo, hi]: at most two intervals, in order (`None` for
+/// none). Analytic and cancellation-free, so that a root search can skip the flight
+/// outside a band (the piston's stroke, a neighbour's reach).
+pub fn band_intervals(p0: f64, v: f64, g: f64, lo: f64, hi: f64) -> [Option<(f64, f64)>; 2] {
+    // {t ≥ 0: p ≥ lo} is one interval (p is concave); {p > hi} is one open interval
+    // inside it, cut out.
+    let Some((a, b)) = at_least(p0, v, g, lo) else {
+        return [None, None];
+    };
+    match at_least(p0, v, g, hi) {
+        Some((c, d)) if d > c => {
+            let first = (c > a).then_some((a, c.min(b)));
+            let second = (d < b).then_some((d.max(a), b));
+            match first {
+                Some(f) => [Some(f), second],
+                None => [second, None],
+            }
+        }
+        _ => [Some((a, b)), None],
+    }
+}
+
+/// {t ≥ 0: p0 + v·t − g·t²/2 ≥ level} as a closed interval (its end may be ∞), if not
+/// empty.
+fn at_least(p0: f64, v: f64, g: f64, level: f64) -> Option<(f64, f64)> {
+    let c = p0 - level;
+    let (lo, hi) = if g == 0.0 {
+        if v > 0.0 {
+            (-c / v, NEVER)
+        } else if v < 0.0 {
+            (f64::NEG_INFINITY, -c / v)
+        } else if c >= 0.0 {
+            (f64::NEG_INFINITY, NEVER)
+        } else {
+            return None;
+        }
+    } else {
+        // −g/2·t² + v·t + c = 0: roots q/(g/2)·½ and −2c/q with q = v ± √(v² + 2gc).
+        let disc = v * v + 2.0 * g * c;
+        if disc < 0.0 {
+            return None;
+        }
+        let q = v + v.signum() * disc.sqrt();
+        let q = if q == 0.0 { disc.sqrt() } else { q };
+        let (r1, r2) = (q / g, -2.0 * c / q);
+        (r1.min(r2), r1.max(r2))
+    };
+    let lo = lo.max(0.0);
+    (hi >= lo).then_some((lo, hi))
 }
 
 #[cfg(test)]
@@ -148,15 +246,65 @@ mod tests {
     #[test]
     fn bounded_root_finder_never_skips_the_first_root() {
         // h(t) = cos(t) + 0.5 has its first root at 2π/3 and a second at 4π/3.
-        let t = first_root_bounded(|t| (t.cos() + 0.5, -t.sin()), 1.0, 10.0, 1e-13);
+        let gap = |t: f64| (t.cos() + 0.5, -t.sin(), -t.cos());
+        let found = first_root_bounded(gap, 1.0, (0.0, 10.0), 1e-13, &mut 1000);
+        let Found::Root(t) = found else {
+            panic!("{found:?}")
+        };
         assert!((t - 2.0 * std::f64::consts::PI / 3.0).abs() < 1e-9, "{t}");
         // A grazing miss: h(t) = (t − 1)² + 1e-6 never reaches 0.
-        let t = first_root_bounded(
-            |t| ((t - 1.0).powi(2) + 1e-6, 2.0 * (t - 1.0)),
-            2.0,
-            3.0,
-            1e-13,
+        let gap = |t: f64| ((t - 1.0).powi(2) + 1e-6, 2.0 * (t - 1.0), 2.0);
+        let found = first_root_bounded(gap, 2.0, (0.0, 3.0), 1e-13, &mut 1000);
+        assert_eq!(found, Found::Clear);
+        // Out of budget: a time before the root, never a time past it.
+        let gap = |t: f64| (t.cos() + 0.5, -t.sin(), -t.cos());
+        let found = first_root_bounded(gap, 1.0, (0.0, 10.0), 1e-13, &mut 2);
+        let Found::Budget(t) = found else {
+            panic!("{found:?}")
+        };
+        assert!(t < 2.0 * std::f64::consts::PI / 3.0, "{t}");
+    }
+
+    #[test]
+    fn touching_gap_that_opens_is_stepped_over() {
+        // Touching, at rest, pushed open (h″ > 0): no root at 0, and the search moves on.
+        let gap = |t: f64| (t * t, 2.0 * t, 2.0);
+        assert_eq!(
+            first_root_bounded(gap, 2.0, (0.0, 1.0), 1e-10, &mut 100),
+            Found::Clear
         );
-        assert_eq!(t, NEVER);
+        // Touching, at rest, pressed shut (h″ < 0): a root at once.
+        let gap = |t: f64| (-t * t, -2.0 * t, -2.0);
+        assert_eq!(
+            first_root_bounded(gap, 2.0, (0.0, 1.0), 1e-10, &mut 100),
+            Found::Root(0.0)
+        );
+    }
+
+    #[test]
+    fn band_intervals_cut_out_the_flight_above() {
+        // Thrown up at 10 mm/s from p = 0 under g = 10: above 1 for t in (0.1127, 1.8873),
+        // back below −1 after 2.0954.
+        let [a, b] = band_intervals(0.0, 10.0, 10.0, -1.0, 1.0);
+        let (a, b) = (a.expect("first"), b.expect("second"));
+        let root = |l: f64| (10.0 - (100.0f64 - 20.0 * l).sqrt()) / 10.0;
+        assert_eq!(a.0, 0.0);
+        assert!((a.1 - root(1.0)).abs() < 1e-15, "{a:?}");
+        assert!((b.0 - (2.0 - root(1.0))).abs() < 1e-14, "{b:?}");
+        assert!((b.1 - (1.0 + (1.0f64 + 0.2).sqrt())).abs() < 1e-14, "{b:?}");
+        // Starting above the band: one interval from the fall through hi.
+        let [a, b] = band_intervals(5.0, 0.0, 10.0, -1.0, 1.0);
+        let a = a.expect("one");
+        assert!((a.0 - (0.8f64).sqrt()).abs() < 1e-15 && b.is_none(), "{a:?}");
+        // Lines: rising out of the band, and at rest inside it forever.
+        assert_eq!(
+            band_intervals(0.5, 1.0, 0.0, -1.0, 1.0),
+            [Some((0.0, 0.5)), None]
+        );
+        assert_eq!(
+            band_intervals(0.5, 0.0, 0.0, -1.0, 1.0),
+            [Some((0.0, NEVER)), None]
+        );
+        assert_eq!(band_intervals(2.0, 1.0, 0.0, -1.0, 1.0), [None, None]);
     }
 }

@@ -38,6 +38,26 @@ impl Plane {
         )
     }
 
+    /// Time from local time `now` until a disk that moves up and down with the piston,
+    /// centred at `x` mm and `y_frame` mm above the piston's surface, touches the plane,
+    /// s: when the piston passes the height that brings the disk there, moving towards
+    /// the plane ([`crate::dynamics::NEVER`] for a vertical plane, or one it never
+    /// reaches).
+    pub fn carried_contact_time(
+        &self,
+        x: f64,
+        y_frame: f64,
+        piston: &crate::effects::Piston,
+        now: f64,
+    ) -> f64 {
+        if self.ny == 0.0 {
+            return crate::dynamics::NEVER;
+        }
+        // distance − R = 0 where nx·x + ny·(y_frame + y_p) + c = R.
+        let level = (RADIUS - self.nx * x - self.c) / self.ny - y_frame;
+        piston.next_pass(level, self.ny < 0.0, now) - now
+    }
+
     /// The same plane moved inwards by `d` mm.
     pub fn shifted(&self, d: f64) -> Self {
         Self {

@@ -35,13 +35,17 @@ pub mod heap;
 pub mod observables;
 pub mod params;
 pub mod placement;
+mod predict;
+mod resting;
 pub mod rng;
 pub mod scenes;
 mod simulation;
+pub mod stall;
 pub mod validate;
 
 pub use counters::EventCounters;
 pub use params::{BaseModel, ParamError, SimParams, TopModel};
 pub use scenes::Scene;
 pub use simulation::{Impulses, NoSampler, RunEnd, Sampler, Simulation};
+pub use stall::Stall;
 pub use validate::Validation;

@@ -1,7 +1,11 @@
 //! Exact running sums of the whole gas: kinetic energy, vertical momentum and height,
-//! with their time integrals. Between events every disk flies on a parabola, so each sum
-//! is a polynomial in time and the integrals are exact; events add their jumps. O(1) per
-//! event, and only when a run asks for it ([`crate::Simulation::enable_observables`]).
+//! with their time integrals. Between events every disk in flight falls on a parabola, so
+//! its part of each sum is a polynomial in time; a disk at rest on a fixed floor adds a
+//! constant, and one riding the piston a sinusoid. The integrals are therefore exact, and
+//! events add their jumps. O(1) per event, and only when a run asks for it
+//! ([`crate::Simulation::enable_observables`]).
+
+use crate::effects::Piston;
 
 /// Running sums at local time `t`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -10,6 +14,12 @@ pub struct Observables {
     pub t: f64,
     /// Number of disks.
     pub n: f64,
+    /// Number of disks in flight (the others are at rest on the base).
+    pub falling: f64,
+    /// Number of disks at rest on a piston, riding it.
+    pub riding: f64,
+    /// Σ of the riding disks' heights above the piston surface, mm.
+    pub riding_height: f64,
     /// Σ |v|²/2, mm²/s².
     pub kinetic: f64,
     /// Σ v_y, mm/s.
@@ -25,20 +35,61 @@ pub struct Observables {
 }
 
 impl Observables {
-    /// Moves the sums from their time to `t` under gravity `g`, integrating on the way.
+    /// The riding disks' part of (kinetic, momentum_y, height) at local time `t`.
+    fn riding_part(&self, piston: Option<&Piston>, t: f64) -> (f64, f64, f64) {
+        match piston {
+            Some(p) if self.riding > 0.0 => {
+                let v = p.velocity(t);
+                (
+                    0.5 * self.riding * v * v,
+                    self.riding * v,
+                    self.riding_height + self.riding * p.height(t),
+                )
+            }
+            _ => (0.0, 0.0, 0.0),
+        }
+    }
+
+    /// Moves the sums from their time to `t` under gravity `g`, integrating on the way;
+    /// `piston` is the base when it is one (the riding disks move with it).
     #[inline]
-    pub fn advance(&mut self, t: f64, g: f64) {
+    pub fn advance(&mut self, t: f64, g: f64, piston: Option<&Piston>) {
         let dt = t - self.t;
         if dt == 0.0 {
             return;
         }
-        let (k, p, s, n) = (self.kinetic, self.momentum_y, self.height, self.n);
+        let (kr0, pr0, sr0) = self.riding_part(piston, self.t);
+        let (kr1, pr1, sr1) = self.riding_part(piston, t);
+        // A piston that does not move: the riding part is constant.
+        let (mut kr_int, mut sr_int) = (kr0 * dt, sr0 * dt);
+        if let Some(p) = piston
+            && self.riding > 0.0
+            && p.omega > 0.0
+        {
+            // ∫ ½ R (Aω cos θ)² dt and ∫ (H + R A sin θ) dt over θ = ω t + φ0.
+            let w = p.omega;
+            let (th0, th1) = (w * self.t + p.phase0, w * t + p.phase0);
+            let aw = p.amp * w;
+            kr_int = 0.5
+                * self.riding
+                * aw
+                * aw
+                * (0.5 * dt + (libm::sin(2.0 * th1) - libm::sin(2.0 * th0)) / (4.0 * w));
+            sr_int = self.riding_height * dt
+                + self.riding * p.amp * (libm::cos(th0) - libm::cos(th1)) / w;
+        }
+        let (k, p, s, n) = (
+            self.kinetic - kr0,
+            self.momentum_y - pr0,
+            self.height - sr0,
+            self.falling,
+        );
         let (dt2, dt3) = (dt * dt, dt * dt * dt);
-        self.kinetic_integral += k * dt - 0.5 * g * p * dt2 + n * g * g * dt3 / 6.0;
-        self.height_integral += s * dt + 0.5 * p * dt2 - n * g * dt3 / 6.0;
-        self.kinetic = k - g * p * dt + 0.5 * n * g * g * dt2;
-        self.momentum_y = p - n * g * dt;
-        self.height = s + p * dt - 0.5 * n * g * dt2;
+        self.kinetic_integral += k * dt - 0.5 * g * p * dt2 + n * g * g * dt3 / 6.0 + kr_int;
+        self.height_integral += s * dt + 0.5 * p * dt2 - n * g * dt3 / 6.0 + sr_int;
+        self.kinetic = k - g * p * dt + 0.5 * n * g * g * dt2 + kr1;
+        self.momentum_y = p - n * g * dt + pr1;
+        self.height = s + p * dt - 0.5 * n * g * dt2 + sr1;
         self.span += dt;
         self.t = t;
     }
@@ -48,6 +99,26 @@ impl Observables {
     pub fn kick(&mut self, vx: f64, vy: f64, wx: f64, wy: f64) {
         self.kinetic += 0.5 * ((wx * wx + wy * wy) - (vx * vx + vy * vy));
         self.momentum_y += wy - vy;
+    }
+
+    /// A disk in flight comes to rest at `y_frame` mm above the base surface (`riding`:
+    /// the base is a piston), after its velocity jump to the base's was recorded.
+    pub fn rest(&mut self, y_frame: f64, riding: bool) {
+        self.falling -= 1.0;
+        if riding {
+            self.riding += 1.0;
+            self.riding_height += y_frame;
+        }
+    }
+
+    /// A disk at rest at `y_frame` mm above the base surface takes off (with the base's
+    /// velocity: no jump).
+    pub fn take_off(&mut self, y_frame: f64, riding: bool) {
+        self.falling += 1.0;
+        if riding {
+            self.riding -= 1.0;
+            self.riding_height -= y_frame;
+        }
     }
 
     /// Clears the integrals (a new averaging window starts now).

@@ -129,6 +129,13 @@ impl ParamError {
     }
 }
 
+/// Below this disk-disk restitution the collapse guards may not both be off: the more
+/// inelastic the disks, the fewer in a row collapse (McNamara & Young), and below 0.5 any
+/// dense spot does so within a few collision times (measured: a driven dense gas stops the
+/// clock within 10⁶ events for every α ≤ 0.5). Above it a collapse is possible too, in
+/// dense piles; the stall detector then stops the run ([`crate::RunEnd::Stalled`]).
+pub const ALPHA_UNGUARDED: f64 = 0.5;
+
 /// The keys [`SimParams::set`] understands, in display order.
 pub const PARAM_KEYS: &[&str] = &[
     "n",
@@ -192,6 +199,11 @@ impl SimParams {
     /// Temperature of the initial Maxwellian, mm²/s²: `init_t`, or v0² when unset.
     pub fn initial_temperature(&self) -> f64 {
         self.init_t.unwrap_or_else(|| self.v0_sq())
+    }
+
+    /// Whether some contact dissipates energy: α < 1, α_w < 1, or a piston with α_b < 1.
+    pub fn dissipative(&self) -> bool {
+        self.alpha < 1.0 || self.alpha_w < 1.0 || (self.base == BaseModel::Piston && self.alpha_b < 1.0)
     }
 
     /// Layers at rest, N·σ/lx (the paper's width series keeps it at 2.78).
@@ -389,6 +401,18 @@ impl SimParams {
         }
         at_least("tc", self.tc, 0.0)?;
         at_least("v_el", self.v_el, 0.0)?;
+        if self.tc == 0.0 && self.v_el == 0.0 && self.alpha < ALPHA_UNGUARDED {
+            return Err(ParamError::new(
+                "tc",
+                format!(
+                    "tc = v_el = 0 switches the collapse guards off, and with α = {} below \
+                     {ALPHA_UNGUARDED} nothing stops inelastic collapse: a few disks in a row \
+                     collide infinitely often in a finite time and the clock stops; give tc \
+                     (e.g. 1e-5 s) or v_el (e.g. 0.1 mm/s) a positive value",
+                    self.alpha
+                ),
+            ));
+        }
         if let Some(t) = self.init_t {
             at_least("init_t", t, 0.0)?;
         }

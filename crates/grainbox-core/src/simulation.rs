@@ -4,12 +4,14 @@ use crate::calendar::CalendarQueue;
 use crate::cells::{CellGrid, NONE};
 use crate::counters::EventCounters;
 use crate::disk::{CellSide, Disk, EventKind, NextEvent};
-use crate::dynamics::{NEVER, fly, pair_contact_time, plane_contact_time};
-use crate::effects::{Effects, LocalKind, PendingChange, PerLocalKind, Slot, Touch};
+use crate::dynamics::{NEVER, fly};
+use crate::effects::{Effects, LocalKind, PendingChange, PerLocalKind, Touch};
 use crate::geometry::{BoxGeometry, RADIUS};
 use crate::observables::Observables;
 use crate::params::{ParamError, SimParams};
+use crate::resting::Landing;
 use crate::rng::SimRng;
+use crate::stall::{Stall, StallWatch};
 
 /// The local clock is moved back to 0 once it passes this many seconds, so that round-off
 /// in positions (∝ time × speed × 1e-16) stays far below 1e-9 mm in arbitrarily long runs.
@@ -71,6 +73,13 @@ pub enum RunEnd {
     Time,
     /// The event budget was used up first.
     Events,
+    /// Nothing will ever happen again (no disk has a future event, nothing samples) and
+    /// the requested time is infinite: the clock stays where it is.
+    Idle,
+    /// The stall detector stopped the run: the clock did not move for more than
+    /// [`crate::stall::stall_limit`] events ([`Simulation::stall`] says which). Further
+    /// runs return this at once, until a parameter change rebuilds the state.
+    Stalled,
 }
 
 /// An exact event-driven simulation of inelastic hard disks in a vibrated box.
@@ -98,6 +107,15 @@ pub struct Simulation {
     pub(super) pending_change: Option<PendingChange>,
     /// Incremented at every parameter change (samplers restart their averages).
     pub(super) generation: u64,
+    /// Whether each disk is at rest on the base (`resting.rs`).
+    pub(super) resting: Vec<bool>,
+    /// How many are.
+    pub(super) n_resting: usize,
+    /// Local time at which the piston next leaves the disks at rest on it behind (∞: none
+    /// at rest, or a piston that never does).
+    pub(super) release_next: f64,
+    /// What the stall detector found, if it stopped a run.
+    pub(super) stall: Option<Stall>,
 }
 
 impl Simulation {
@@ -128,6 +146,10 @@ impl Simulation {
             friction_next: NEVER,
             pending_change: None,
             generation: 0,
+            resting: Vec::new(),
+            n_resting: 0,
+            release_next: NEVER,
+            stall: None,
         };
         sim.rebuild();
         Ok(sim)
@@ -175,8 +197,13 @@ impl Simulation {
     }
 
     /// Rebuilds the cell grid, the event queue and every prediction from the disks' current
-    /// state (all disks must be at the current time).
+    /// state (all disks must be at the current time and in flight).
     pub(super) fn rebuild(&mut self) {
+        debug_assert_eq!(self.n_resting, 0, "rebuild with disks at rest");
+        self.resting = vec![false; self.disks.len()];
+        self.n_resting = 0;
+        self.release_next = NEVER;
+        self.stall = None;
         self.grid = CellGrid::new(&self.geom, self.base_density(), &self.effects.locals);
         for d in &mut self.disks {
             d.cell = NONE;
@@ -199,13 +226,18 @@ impl Simulation {
             Some(f) => self.now + f.dt,
             None => NEVER,
         };
-        if let Some(obs) = &mut self.observables {
-            let keep = *obs;
-            *obs = Self::measure(&self.disks, self.now);
-            obs.kinetic_integral = keep.kinetic_integral;
-            obs.height_integral = keep.height_integral;
-            obs.span = keep.span;
+        if let Some(obs) = self.observables {
+            self.remeasure(obs);
         }
+    }
+
+    /// Replaces the running sums by a fresh measurement now, keeping `keep`'s integrals.
+    fn remeasure(&mut self, keep: Observables) {
+        let mut obs = self.measure();
+        obs.kinetic_integral = keep.kinetic_integral;
+        obs.height_integral = keep.height_integral;
+        obs.span = keep.span;
+        self.observables = Some(obs);
     }
 
     /// Number density near the base, per mm², for sizing the cells: N over the width
@@ -222,23 +254,42 @@ impl Simulation {
         n / (self.geom.lx * height)
     }
 
-    pub(super) fn measure(disks: &[Disk], now: f64) -> Observables {
+    /// The running sums measured now.
+    fn measure(&self) -> Observables {
+        let n = self.disks.len() as f64;
         let mut obs = Observables {
-            t: now,
-            n: disks.len() as f64,
+            t: self.now,
+            n,
+            falling: n - self.n_resting as f64,
             ..Default::default()
         };
-        for d in disks {
-            obs.kinetic += 0.5 * (d.vx * d.vx + d.vy * d.vy);
-            obs.momentum_y += d.vy;
-            obs.height += d.y;
+        let riding = self.effects.base().is_some_and(|b| b.piston().is_some());
+        for (i, d) in self.disks.iter().enumerate() {
+            let (_, y, vx, vy) = self.disk(i);
+            obs.kinetic += 0.5 * (vx * vx + vy * vy);
+            obs.momentum_y += vy;
+            obs.height += y;
+            if riding && self.resting[i] {
+                obs.riding += 1.0;
+                obs.riding_height += d.y;
+            }
         }
         obs
     }
 
+    /// The list heads disk `i` belongs to: in flight or at rest.
     #[inline(always)]
-    fn link(&mut self, i: usize, cell: usize) {
-        let head = self.grid.head[cell];
+    fn heads(&mut self, i: usize) -> &mut Vec<u32> {
+        if self.n_resting > 0 && self.resting[i] {
+            &mut self.grid.rest_head
+        } else {
+            &mut self.grid.head
+        }
+    }
+
+    #[inline(always)]
+    pub(super) fn link(&mut self, i: usize, cell: usize) {
+        let head = self.heads(i)[cell];
         let d = &mut self.disks[i];
         d.cell = cell as u32;
         d.prev = NONE;
@@ -246,16 +297,16 @@ impl Simulation {
         if head != NONE {
             self.disks[head as usize].prev = i as u32;
         }
-        self.grid.head[cell] = i as u32;
+        self.heads(i)[cell] = i as u32;
     }
 
     #[inline(always)]
-    fn unlink(&mut self, i: usize) {
+    pub(super) fn unlink(&mut self, i: usize) {
         let Disk {
             prev, next, cell, ..
         } = self.disks[i];
         if prev == NONE {
-            self.grid.head[cell as usize] = next;
+            self.heads(i)[cell as usize] = next;
         } else {
             self.disks[prev as usize].next = next;
         }
@@ -264,11 +315,15 @@ impl Simulation {
         }
     }
 
-    /// Brings disk `i` to the current time.
+    /// Brings disk `i` to the current time (one at rest keeps its state).
     #[inline(always)]
-    fn sync(&mut self, i: usize) {
+    pub(super) fn sync(&mut self, i: usize) {
         let g = self.effects.gravity;
         let now = self.now;
+        if self.n_resting > 0 && self.resting[i] {
+            self.disks[i].t = now;
+            return;
+        }
         let d = &mut self.disks[i];
         let (x, y, vx, vy) = fly(d.x, d.y, d.vx, d.vy, g, now - d.t);
         d.x = x;
@@ -285,142 +340,17 @@ impl Simulation {
         }
     }
 
-    /// When disk `i` (at the current time) leaves its cell, and through which side.
-    #[inline(always)]
-    fn crossing(&self, d: &Disk) -> (f64, CellSide) {
-        let g = self.effects.gravity;
-        let (cx, cy) = self.grid.coords(d.cell as usize);
-        let (x_lo, x_hi) = self.grid.col_span(cx);
-        let (y_lo, y_hi) = self.grid.row_span(cy);
-        let mut best = NEVER;
-        let mut side = CellSide::Up;
-        if d.vx > 0.0 && x_hi < f64::INFINITY {
-            best = ((x_hi - d.x) / d.vx).max(0.0);
-            side = CellSide::Right;
-        } else if d.vx < 0.0 && x_lo > f64::NEG_INFINITY {
-            best = ((x_lo - d.x) / d.vx).max(0.0);
-            side = CellSide::Left;
-        }
-        if y_hi < f64::INFINITY {
-            let t = plane_contact_time(y_hi - d.y, -d.vy, g);
-            if t < best {
-                best = t;
-                side = CellSide::Up;
-            }
-        }
-        if y_lo > f64::NEG_INFINITY {
-            let t = plane_contact_time(d.y - y_lo, d.vy, -g);
-            if t < best {
-                best = t;
-                side = CellSide::Down;
-            }
-        }
-        (self.now + best, side)
-    }
-
-    /// Lowers `e` to disk `i`'s earliest contact with a local (those near its cell), if
-    /// earlier; ties go to the local listed first.
-    #[inline(always)]
-    fn locals(&self, d: &Disk, e: &mut NextEvent) {
-        let near = self.grid.near[d.cell as usize];
-        if near == 0 {
-            return;
-        }
-        let g = self.effects.gravity;
-        let now = self.now;
-        self.effects.locals.for_each_near(near, |k, local| {
-            let dt = local.contact_time(d, g, now);
-            if now + dt < e.t {
-                e.t = now + dt;
-                e.kind = EventKind::Local(Slot::new(k));
-            }
-        });
-    }
-
-    /// Lowers `e` to disk `i`'s earliest collision with the disks of columns
-    /// `c0..=c1`, rows `r0..=r1`, if earlier.
-    #[inline(always)]
-    fn pairs(
-        &self,
-        i: usize,
-        d: &Disk,
-        cols: (usize, usize),
-        rows: (usize, usize),
-        e: &mut NextEvent,
-    ) {
-        let g = self.effects.gravity;
-        let now = self.now;
-        let mut best = e.t - now;
-        for row in rows.0..=rows.1 {
-            for col in cols.0..=cols.1 {
-                let mut j = self.grid.head[row * self.grid.nx + col];
-                while j != NONE {
-                    let o = &self.disks[j as usize];
-                    if j as usize != i {
-                        let dt = now - o.t;
-                        let ox = o.x + o.vx * dt;
-                        let oy = o.y + (o.vy - 0.5 * g * dt) * dt;
-                        let ovy = o.vy - g * dt;
-                        let t = pair_contact_time(ox - d.x, oy - d.y, o.vx - d.vx, ovy - d.vy, 1.0);
-                        if t < best {
-                            best = t;
-                            e.t = now + t;
-                            e.kind = EventKind::Pair;
-                            e.partner = j;
-                            e.partner_count = o.count;
-                        }
-                    }
-                    j = o.next;
-                }
-            }
-        }
-    }
-
-    /// Every pending event of disk `i` (which must be at the current time), from scratch.
-    fn predict(&self, i: usize) -> NextEvent {
-        let d = self.disks[i];
-        let mut e = NextEvent::NONE;
-        (e.cross_t, e.cross) = self.crossing(&d);
-        self.locals(&d, &mut e);
-        let (cx, cy) = self.grid.coords(d.cell as usize);
-        let cols = (cx.saturating_sub(1), (cx + 1).min(self.grid.nx - 1));
-        let rows = (cy.saturating_sub(1), (cy + 1).min(self.grid.ny - 1));
-        self.pairs(i, &d, cols, rows, &mut e);
-        e
-    }
-
-    /// Disk `i` has just entered its cell through `side`: only the row or column of
-    /// cells that came into reach needs scanning; its earlier contact still stands.
-    fn predict_after_crossing(&self, i: usize, side: CellSide) -> NextEvent {
-        let d = self.disks[i];
-        let mut e = self.next[i];
-        (e.cross_t, e.cross) = self.crossing(&d);
-        self.locals(&d, &mut e);
-        let (cx, cy) = self.grid.coords(d.cell as usize);
-        let (nx, ny) = (self.grid.nx, self.grid.ny);
-        let cols = (cx.saturating_sub(1), (cx + 1).min(nx - 1));
-        let rows = (cy.saturating_sub(1), (cy + 1).min(ny - 1));
-        match side {
-            CellSide::Right if cx + 1 < nx => self.pairs(i, &d, (cx + 1, cx + 1), rows, &mut e),
-            CellSide::Left if cx >= 1 => self.pairs(i, &d, (cx - 1, cx - 1), rows, &mut e),
-            CellSide::Up if cy + 1 < ny => self.pairs(i, &d, cols, (cy + 1, cy + 1), &mut e),
-            CellSide::Down if cy >= 1 => self.pairs(i, &d, cols, (cy - 1, cy - 1), &mut e),
-            _ => {}
-        }
-        e
-    }
-
     /// Re-predicts disk `i` from scratch and files the result.
     #[inline(always)]
-    fn schedule(&mut self, i: usize) {
+    pub(super) fn schedule(&mut self, i: usize) {
         let e = self.predict(i);
         self.next[i] = e;
         self.queue.set(i, e.time());
     }
 
-    /// Records a velocity change of disk `i` at the current time.
+    /// Records a velocity change of disk `i` (in flight) at the current time.
     #[inline(always)]
-    fn kick(&mut self, i: usize, vx: f64, vy: f64) {
+    pub(super) fn kick(&mut self, i: usize, vx: f64, vy: f64) {
         let d = &mut self.disks[i];
         if let Some(obs) = &mut self.observables {
             obs.kick(d.vx, d.vy, vx, vy);
@@ -432,54 +362,101 @@ impl Simulation {
     }
 
     /// Runs events until global time `t_end` (s) or until `max_events` events have been
-    /// processed, calling `sampler` at its times.
+    /// processed, calling `sampler` at its times. Always returns: when nothing will ever
+    /// happen ([`RunEnd::Idle`]), and when the clock stops moving ([`RunEnd::Stalled`]).
     pub fn run(&mut self, t_end: f64, max_events: u64, sampler: &mut dyn Sampler) -> RunEnd {
+        if self.stall.is_some() {
+            return RunEnd::Stalled;
+        }
         let mut budget = max_events;
         let mut end = t_end - self.epoch;
         let mut t_sample = sampler.next_sample_time() - self.epoch;
+        let mut watch = StallWatch::new(self.now, self.disks.len());
         loop {
             let (i, t) = self.queue.min();
-            let t_system = self.friction_next.min(self.pending_change_time());
+            let t_system = self
+                .friction_next
+                .min(self.pending_change_time())
+                .min(self.release_next);
             let t_first = t.min(t_system).min(t_sample);
             if t_first > end {
                 self.advance_clock(end);
                 return RunEnd::Time;
             }
+            if t_first == NEVER {
+                // `end` is infinite too: nothing will ever happen.
+                return RunEnd::Idle;
+            }
             if budget == 0 {
                 return RunEnd::Events;
             }
-            if t_sample <= t && t_sample <= t_system {
+            let (disk, kind) = if t_sample <= t && t_sample <= t_system {
                 self.advance_clock(t_sample);
                 sampler.sample(self);
                 t_sample = sampler.next_sample_time() - self.epoch;
-                continue;
-            }
-            budget -= 1;
-            if t_system <= t {
-                self.advance_clock(t_system);
-                self.run_system();
+                (None, "sample")
             } else {
-                self.advance_clock(t);
-                self.run_event(i);
+                budget -= 1;
+                if t_system <= t {
+                    self.advance_clock(t_system);
+                    self.run_system();
+                    (None, "system")
+                } else {
+                    self.advance_clock(t);
+                    let kind = if watch.naming() { self.event_name(i) } else { "" };
+                    self.run_event(i);
+                    (Some(i as u32), kind)
+                }
+            };
+            if watch.after(self.now, disk, kind) {
+                let guard = &self.effects.guard;
+                let stall = watch.stall(self.time(), !guard.is_active() && guard.dissipative);
+                log::error!("{stall}");
+                self.stall = Some(stall);
+                return RunEnd::Stalled;
             }
             if self.now > REBASE_AFTER {
                 let shift = self.now;
                 self.rebase();
                 end -= shift;
                 t_sample -= shift;
+                watch.restart(self.now);
             }
         }
     }
 
+    /// The kind of disk `i`'s pending event, as the counters name it.
+    fn event_name(&self, i: usize) -> &'static str {
+        let e = &self.next[i];
+        if e.cross_t < e.t {
+            return "cell";
+        }
+        match e.kind {
+            EventKind::Pair if self.disks[e.partner as usize].count != e.partner_count => "stale",
+            EventKind::Pair => "disk_disk",
+            EventKind::Local(k) => self
+                .effects
+                .locals
+                .get(k.index())
+                .map_or("local", |l| l.kind().counter_name()),
+            EventKind::None => "none",
+        }
+    }
+
     /// Runs for `dt` more simulated seconds with no sampler.
-    pub fn advance(&mut self, dt: f64) {
+    pub fn advance(&mut self, dt: f64) -> RunEnd {
         let t = self.time() + dt;
-        self.run(t, u64::MAX, &mut NoSampler);
+        self.run(t, u64::MAX, &mut NoSampler)
     }
 
     /// Runs `events` more events with no sampler.
-    pub fn run_events(&mut self, events: u64) {
-        self.run(f64::INFINITY, events, &mut NoSampler);
+    pub fn run_events(&mut self, events: u64) -> RunEnd {
+        self.run(f64::INFINITY, events, &mut NoSampler)
+    }
+
+    /// What stopped the last stalled run (see [`RunEnd::Stalled`]), if one did.
+    pub fn stall(&self) -> Option<&Stall> {
+        self.stall.as_ref()
     }
 
     #[inline(always)]
@@ -488,7 +465,8 @@ impl Simulation {
             self.now = t;
         }
         if let Some(obs) = &mut self.observables {
-            obs.advance(self.now, self.effects.gravity);
+            let piston = self.effects.base().and_then(|b| b.piston());
+            obs.advance(self.now, self.effects.gravity, piston);
         }
     }
 
@@ -533,18 +511,49 @@ impl Simulation {
         }
     }
 
-    /// A disk-disk collision ([`crate::effects::DiskDisk`]).
+    /// A disk-disk contact: two disks in flight collide ([`crate::effects::DiskDisk`]); a
+    /// disk in flight meets one at rest (`resting.rs`).
     fn collide(&mut self, i: usize, j: usize) {
         self.sync(i);
         self.sync(j);
+        if self.n_resting > 0 {
+            match (self.resting[i], self.resting[j]) {
+                (false, true) => return self.meet_resting(i, j),
+                (true, false) => return self.meet_resting(j, i),
+                (true, true) => {
+                    // Two disks at rest never meet: a prediction from before both rested.
+                    self.counters.stale += 1;
+                    self.schedule(i);
+                    self.schedule(j);
+                    return;
+                }
+                (false, false) => {}
+            }
+        }
+        self.collide_flying(i, j);
+    }
+
+    /// Two disks in flight, touching at the current time, collide; each may come to rest.
+    pub(super) fn collide_flying(&mut self, i: usize, j: usize) {
         let (a, b) = (&self.disks[i], &self.disks[j]);
         let bounce = self
             .effects
             .disk_disk
             .bounce(a, b, self.now, &self.effects.guard);
-        if let Some([(ax, ay), (bx, by)]) = bounce {
-            self.kick(i, ax, ay);
-            self.kick(j, bx, by);
+        if let Some([va, vb]) = bounce {
+            let [va, vb] = self.confine_pair(i, j, [va, vb]);
+            let (a, b) = (self.land(i, va, None), self.land(j, vb, None));
+            // One came to rest: the other is confined by it too (a disk pressed between
+            // the two, at once).
+            match (a, b) {
+                (Landing::Flying(v), Landing::Rest) => {
+                    self.land(i, v, None);
+                }
+                (Landing::Rest, Landing::Flying(v)) => {
+                    self.land(j, v, None);
+                }
+                _ => {}
+            }
             self.counters.disk_disk += 1;
         } else {
             // Touching but already separating (round-off): nothing to do.
@@ -555,15 +564,21 @@ impl Simulation {
     }
 
     /// Disk `i` (at the current time) touches local `k`: the local's bounce, counted
-    /// under its kind with the vertical momentum it gave.
+    /// under its kind with the vertical momentum it gave. A disk at rest that rides into
+    /// a wall is knocked off first. A contact that turns out not to be one (a search that
+    /// stopped short, a disk already moving away) counts as stale.
     fn touch_local(&mut self, i: usize, k: usize) {
         let Some(&local) = self.effects.locals.get(k) else {
             return;
         };
+        if self.n_resting > 0 && self.resting[i] {
+            self.knock_off(i);
+        }
         let d = self.disks[i];
         let kind = local.kind() as usize;
-        self.counters.locals[kind] += 1;
         let touch = Touch {
+            x: d.x,
+            y: d.y,
             vx: d.vx,
             vy: d.vy,
             g: self.effects.gravity,
@@ -572,10 +587,16 @@ impl Simulation {
             guard: &self.effects.guard,
             rng: &mut self.rng,
         };
-        if let Some((vx, vy)) = local.bounce(touch) {
-            self.impulses.given[kind] += vy - d.vy;
-            self.kick(i, vx, vy);
-        }
+        let Some(bounce) = local.bounce(touch) else {
+            self.counters.stale += 1;
+            return;
+        };
+        self.counters.locals[kind] += 1;
+        let vy = match self.land(i, bounce.v, bounce.support) {
+            Landing::Flying(v) => v.1,
+            Landing::Rest => bounce.v.1,
+        };
+        self.impulses.given[kind] += vy - d.vy;
     }
 
     /// Local time the pending change is due (∞ when there is none).
@@ -587,8 +608,8 @@ impl Simulation {
         }
     }
 
-    /// Runs the system event that is due: the pending change if it is, else a friction
-    /// tick.
+    /// Runs the system event that is due: the pending change if it is, else the piston
+    /// leaving the disks at rest behind, else a friction tick.
     fn run_system(&mut self) {
         self.counters.system += 1;
         if let Some(change) = self.pending_change
@@ -598,17 +619,25 @@ impl Simulation {
             self.apply_now(change.params);
             return;
         }
+        if self.release_next <= self.now {
+            self.release_all();
+            return;
+        }
         if let Some(f) = self.effects.friction {
             f.tick(self);
             self.friction_next = self.now + f.dt;
         }
     }
 
-    /// A system changes every velocity at once to `f(vx, vy)`: all disks are brought to
-    /// now, changed and re-predicted. It is not a collision: the disks' TC clocks stay.
+    /// A system changes every velocity at once to `f(vx, vy)`: all disks in flight are
+    /// brought to now, changed, and every disk is re-predicted (one at rest has none to
+    /// change). It is not a collision: the disks' TC clocks stay.
     pub(crate) fn change_all_velocities(&mut self, f: impl Fn(f64, f64) -> (f64, f64)) {
         self.sync_all();
         for i in 0..self.disks.len() {
+            if self.resting[i] {
+                continue;
+            }
             let d = self.disks[i];
             let (vx, vy) = f(d.vx, d.vy);
             self.kick(i, vx, vy);
@@ -636,18 +665,15 @@ impl Simulation {
             e.cross_t -= shift;
         }
         self.friction_next -= shift;
+        self.release_next -= shift;
         for local in self.effects.locals.iter_mut() {
             local.rebase(shift);
         }
-        if let Some(obs) = &mut self.observables {
-            let keep = *obs;
-            *obs = Self::measure(&self.disks, 0.0);
-            obs.kinetic_integral = keep.kinetic_integral;
-            obs.height_integral = keep.height_integral;
-            obs.span = keep.span;
-        }
         self.epoch += shift;
         self.now = 0.0;
+        if let Some(obs) = self.observables {
+            self.remeasure(obs);
+        }
         self.counters.system += 1;
     }
 
@@ -693,12 +719,31 @@ impl Simulation {
         &self.counters
     }
 
-    /// Momentum given by the base and taken by the top since the last reset.
+    /// Momentum given by the base and taken by the top since the last reset. The base
+    /// also holds the disks at rest (on it, or in a pile on it) against gravity: that
+    /// counts as given by the base, continuously.
     pub fn impulses(&self) -> Impulses {
+        let mut given = self.impulses.given;
+        given[LocalKind::Base as usize] += self.resting_support();
         Impulses {
+            given,
             span: self.time() - self.impulses.span,
-            ..self.impulses
         }
+    }
+
+    /// The running part of the base's support of the disks at rest: Σ (g·t + v_base(t))
+    /// over them, settled as each takes off.
+    fn resting_support(&self) -> f64 {
+        if self.n_resting == 0 {
+            return 0.0;
+        }
+        let vp = self.effects.base().map_or(0.0, |b| b.velocity(self.now));
+        self.n_resting as f64 * (self.effects.gravity * self.time() + vp)
+    }
+
+    /// How many disks are at rest on the base, on it or in a pile (see `resting.rs`).
+    pub fn resting(&self) -> usize {
+        self.n_resting
     }
 
     /// Bumped at every parameter change: averages taken before it are of another system.
@@ -720,34 +765,26 @@ impl Simulation {
     #[inline]
     pub fn disk(&self, i: usize) -> (f64, f64, f64, f64) {
         let d = &self.disks[i];
+        if self.n_resting > 0 && self.resting[i] {
+            // At rest on the base: held at its height above the surface.
+            let base = self.effects.base();
+            let (h, v) = base.map_or((0.0, 0.0), |b| (b.height(self.now), b.velocity(self.now)));
+            return (d.x, d.y + h, 0.0, v);
+        }
         fly(d.x, d.y, d.vx, d.vy, self.effects.gravity, self.now - d.t)
     }
 
     /// Calls `f(x, y, vx, vy)` for every disk, at the current time.
     pub fn for_each_disk(&self, mut f: impl FnMut(f64, f64, f64, f64)) {
-        let g = self.effects.gravity;
-        for d in &self.disks {
-            let (x, y, vx, vy) = fly(d.x, d.y, d.vx, d.vy, g, self.now - d.t);
+        for i in 0..self.disks.len() {
+            let (x, y, vx, vy) = self.disk(i);
             f(x, y, vx, vy);
         }
     }
 
     /// Starts exact energy/momentum bookkeeping (see [`Observables`]).
     pub fn enable_observables(&mut self) {
-        let mut disks = self.disks.clone();
-        let g = self.effects.gravity;
-        for d in &mut disks {
-            let (x, y, vx, vy) = fly(d.x, d.y, d.vx, d.vy, g, self.now - d.t);
-            *d = Disk {
-                x,
-                y,
-                vx,
-                vy,
-                t: self.now,
-                ..*d
-            };
-        }
-        self.observables = Some(Self::measure(&disks, self.now));
+        self.observables = Some(self.measure());
     }
 
     /// The exact running sums, if enabled.
@@ -775,8 +812,10 @@ impl Simulation {
             span: self.time(),
             ..Impulses::default()
         };
+        self.impulses.given[LocalKind::Base as usize] = -self.resting_support();
+        let piston = self.effects.base().and_then(|b| b.piston());
         if let Some(obs) = &mut self.observables {
-            obs.advance(self.now, self.effects.gravity);
+            obs.advance(self.now, self.effects.gravity, piston);
             obs.reset_integrals();
         }
     }

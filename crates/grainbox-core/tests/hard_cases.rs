@@ -129,7 +129,6 @@ fn corners_of_tilted_walls() {
 /// per tc; three quarters of them disk-disk contacts inside the pile. Issue 13's
 /// resting-contact treatment is what it waits for.
 #[test]
-#[ignore = "stalls: see issue 13"]
 fn low_frequency_piston_with_resting_disks() {
     let p = SimParams {
         n: 300,
@@ -219,5 +218,77 @@ fn impossible_changes_are_refused_without_side_effects() {
         let err = sim.set(key, value).expect_err(key);
         assert_eq!(err.key, key, "{err}");
         assert_eq!(sim.state_hash(), hash, "{key}={value} changed the state");
+    }
+}
+
+/// A 500-disk pile of strongly inelastic grains (α = 0.2) on an elastic floor under
+/// g = 9810 mm/s², with the default guards: ten simulated seconds in a bounded number of
+/// events. It settles in about 0.3 s (measured: 2e5 events); then the disks at rest cost
+/// none, and only disks that still bounce on the floor (elastic: it never dissipates)
+/// cost their bounces — here one, under an arch, about 500 events per second.
+#[test]
+fn inelastic_pile_at_rest_costs_no_events() {
+    let p = SimParams {
+        n: 500,
+        lx: 40.0,
+        ly: 60.0,
+        g_eff: Some(9810.0),
+        alpha: 0.2,
+        base: BaseModel::Elastic,
+        init_t: Some(1e4),
+        ..SimParams::default()
+    };
+    let mut sim = Simulation::new(p, 12).expect("valid");
+    let end = sim.run(5.0, 1_000_000, &mut grainbox_core::NoSampler);
+    assert_eq!(
+        end,
+        grainbox_core::RunEnd::Time,
+        "settling: only {} s ({:?})",
+        sim.time(),
+        sim.counters()
+    );
+    assert!(sim.resting() >= 490, "{} at rest", sim.resting());
+    let before = sim.counters().total();
+    let end = sim.run(10.0, 1_000_000, &mut grainbox_core::NoSampler);
+    assert_eq!(end, grainbox_core::RunEnd::Time, "{:?}", sim.counters());
+    let at_rest = sim.counters().total() - before;
+    // At most 4 events per disk per simulated second on average (measured: 1.03).
+    assert!(
+        at_rest <= 4 * 500 * 5,
+        "{at_rest} events in 5 s at rest ({:?})",
+        sim.counters()
+    );
+    eprintln!(
+        "pile: {} events to 10 s, {at_rest} in the last 5 s, {} of 500 at rest",
+        sim.counters().total(),
+        sim.resting()
+    );
+    assert!(sim.validate().is_clean(), "{:?}", sim.validate());
+}
+
+/// The collapse guards off (tc = v_el = 0) with strongly inelastic grains: nothing stops
+/// inelastic collapse, so the parameters are refused with a message that says so, at the
+/// start and as a live change.
+#[test]
+fn guards_off_with_strongly_inelastic_grains_are_refused() {
+    for alpha in [0.1, 0.2, 0.3] {
+        let p = SimParams {
+            n: 500,
+            lx: 40.0,
+            ly: 80.0,
+            g_eff: Some(2000.0),
+            alpha,
+            tc: 0.0,
+            v_el: 0.0,
+            ..SimParams::default()
+        };
+        let err = Simulation::new(p, 13).expect_err("refused");
+        assert!(err.message.contains("inelastic collapse"), "{err}");
+        let mut sim = Simulation::new(SimParams { tc: 1e-5, ..p }, 13).expect("valid");
+        sim.run_events(10_000);
+        let hash = sim.state_hash();
+        let err = sim.set("tc", "0").expect_err("refused");
+        assert!(err.message.contains("inelastic collapse"), "{err}");
+        assert_eq!(sim.state_hash(), hash);
     }
 }

@@ -2,11 +2,11 @@
 //! floor. A local: its contact time, its bounce, and how a change of base model keeps
 //! the piston's height continuous.
 
-use super::local::{LocalEffect, Touch};
-use super::piston::Piston;
+use super::local::{Bounce, LocalEffect, RestContact, Support, Touch};
+use super::piston::{PISTON_TOLERANCE, Piston};
 use super::restitution::Restitution;
 use crate::disk::Disk;
-use crate::dynamics::plane_contact_time;
+use crate::dynamics::{closes, plane_contact_time};
 use crate::geometry::{Plane, RADIUS, Rect};
 use crate::params::{BaseModel, SimParams};
 
@@ -65,6 +65,34 @@ impl Base {
         }
     }
 
+    /// Velocity of the base surface at local time `t`, mm/s.
+    #[inline]
+    pub fn velocity(&self, t: f64) -> f64 {
+        match self {
+            Self::Piston(piston) => piston.velocity(t),
+            _ => 0.0,
+        }
+    }
+
+    /// The piston, when the base is one.
+    pub fn piston(&self) -> Option<&Piston> {
+        match self {
+            Self::Piston(piston) => Some(piston),
+            _ => None,
+        }
+    }
+
+    /// How hard gravity `g` presses a disk onto the surface at local time `t`, mm/s²:
+    /// g plus the surface's upward acceleration (a piston decelerating faster than g
+    /// leaves a disk behind: ≤ 0).
+    #[inline]
+    pub fn push(&self, g: f64, t: f64) -> f64 {
+        match self {
+            Self::Piston(piston) => g + piston.acceleration(t),
+            _ => g,
+        }
+    }
+
     /// Highest the surface ever is, mm.
     fn highest(&self) -> f64 {
         match self {
@@ -84,43 +112,91 @@ impl Base {
 
 impl LocalEffect for Base {
     #[inline(always)]
-    fn contact_time(&self, d: &Disk, g: f64, now: f64) -> f64 {
+    fn contact_time(&self, d: &Disk, g: f64, now: f64, cap: f64) -> f64 {
         match self {
-            Self::Piston(piston) => piston.contact_time(d.y, d.vy, g, now),
+            Self::Piston(piston) => piston.contact_time(d.y, d.vy, g, now, cap),
             _ => plane_contact_time(d.y - RADIUS, d.vy, -g),
         }
     }
 
     /// v_x is kept; the new v_y depends on the model: redrawn (thermal), reversed
-    /// (elastic), or reflected with α_b in the piston's frame. A disk leaves with at
-    /// least the guards' floor speed, so one resting on the base hops.
-    fn bounce(&self, touch: Touch<'_>) -> Option<(f64, f64)> {
+    /// (elastic), or reflected with α_b in the piston's frame. The elastic floor and the
+    /// piston report themselves as the support, so that a disk slower than the rest speed
+    /// comes to rest on them; the thermal wall never holds a disk (each contact draws a
+    /// fresh speed). A piston search that stopped short (a time to look again) finds the
+    /// disk not touching, or already moving away, and does nothing.
+    fn bounce(&self, touch: Touch<'_>) -> Option<Bounce> {
         let Touch {
             vx,
             vy,
+            y,
             g,
             now,
             since,
             guard,
             rng,
+            ..
         } = touch;
-        let vy = match self {
-            Self::Thermal { temperature } => {
-                rng.wall_flux_speed(*temperature).max(guard.floor_speed(g))
-            }
-            Self::Elastic => (-vy).max(guard.floor_speed(g)),
+        match self {
+            Self::Thermal { temperature } => Some(Bounce {
+                v: (vx, rng.wall_flux_speed(*temperature).max(guard.floor_speed(g))),
+                support: None,
+            }),
+            Self::Elastic => Some(Bounce {
+                v: (vx, -vy),
+                support: Some(Support {
+                    normal: (0.0, 1.0),
+                    velocity: (0.0, 0.0),
+                    push: g,
+                }),
+            }),
             Self::Piston(piston) => {
+                let gap = y - RADIUS - piston.height(now);
+                let push = g + piston.acceleration(now);
                 let vp = piston.velocity(now);
                 let rel = vy - vp;
+                // Not touching (a time to look again), or moving away (the search's own
+                // test): nothing happens.
+                let curvature = g + piston.max_acceleration();
+                if !closes((gap - PISTON_TOLERANCE, rel, -push), curvature, PISTON_TOLERANCE) {
+                    return None;
+                }
                 let out = if rel < 0.0 {
                     -piston.restitution.coefficient(guard, -rel, since) * rel
                 } else {
                     rel
                 };
-                vp + out.max(guard.floor_speed(g + piston.max_acceleration()))
+                Some(Bounce {
+                    v: (vx, vp + out),
+                    support: Some(Support {
+                        normal: (0.0, 1.0),
+                        velocity: (0.0, vp),
+                        push,
+                    }),
+                })
             }
-        };
-        Some((vx, vy))
+        }
+    }
+
+    /// The elastic floor holds a disk at rest; the piston too while it pushes (its
+    /// deceleration below g); the thermal wall never.
+    fn rest_contact(
+        &self,
+        _x: f64,
+        y: f64,
+        g: f64,
+        now: f64,
+        touch: f64,
+        _moving: bool,
+    ) -> RestContact {
+        if matches!(self, Self::Thermal { .. }) || y - RADIUS - self.height(now) > touch {
+            return RestContact::None;
+        }
+        if self.push(g, now) > 0.0 {
+            RestContact::Holds((0.0, 1.0))
+        } else {
+            RestContact::Forbids
+        }
     }
 
     /// Rows that reach down to within `reach` of the surface's highest position.

@@ -1,9 +1,12 @@
 //! The collapse guards: the TC model (Luding & McNamara 1998) and an elastic-velocity
-//! threshold, applied to every dissipative contact (disks, side walls, piston).
+//! threshold, applied to every dissipative contact (disks, side walls, piston), and the
+//! speed below which a contact with a support is a resting contact.
 
-/// Shortest hop, s, that a contact with a wall pushing a disk back may produce when the
-/// guards are off: keeps time advancing even for a disk at rest on a floor.
-pub const MIN_HOP: f64 = 1e-9;
+/// Shortest hop, s, when tc = 0: the floor of [`CollapseGuard::hop_speed`],
+/// [`CollapseGuard::rest_speed`] and [`CollapseGuard::floor_speed`]. The default tc, below
+/// the collision times of the scenes (≥ 1e-4 s), and far above the 1 ns hops that stopped
+/// the clock of a disk sliding down a wall with tc = 0.
+pub const MIN_HOP: f64 = 1e-5;
 
 /// Parameters of the guards.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -12,12 +15,20 @@ pub struct CollapseGuard {
     pub tc: f64,
     /// A contact with normal impact speed below `v_el` is elastic, mm/s.
     pub v_el: f64,
+    /// Whether any contact of the scene dissipates (then `v_el` also bounds the rest
+    /// speed: slower contacts are elastic, so they never slow down below it on their own).
+    pub dissipative: bool,
 }
 
 impl CollapseGuard {
     /// Guards with TC time `tc` (s) and threshold `v_el` (mm/s); 0 switches one off.
-    pub fn new(tc: f64, v_el: f64) -> Self {
-        Self { tc, v_el }
+    /// `dissipative`: some restitution of the scene is below 1.
+    pub fn new(tc: f64, v_el: f64, dissipative: bool) -> Self {
+        Self {
+            tc,
+            v_el,
+            dissipative,
+        }
     }
 
     /// Whether any guard is on.
@@ -32,12 +43,35 @@ impl CollapseGuard {
         since < self.tc || vn < self.v_el
     }
 
-    /// The least normal speed (mm/s) a disk leaves a wall with when an acceleration of
-    /// magnitude `push` (mm/s²) drives it back into that wall: the speed whose hop
-    /// lasts `tc` (at least [`MIN_HOP`]). A disk resting on a floor then hops at that
-    /// height instead of colliding infinitely often at one instant.
+    /// The thermal wall's least normal speed (mm/s) against gravity `push` (mm/s²): the
+    /// speed whose hop lasts tc (at least [`MIN_HOP`]). A draw below it (probability
+    /// ~(speed/v0)²/2, 1e-9 in the paper's scene) is raised to it: a little energy in.
     #[inline]
     pub fn floor_speed(&self, push: f64) -> f64 {
+        0.5 * push * self.tc.max(MIN_HOP)
+    }
+
+    /// The rest speed, mm/s, against gravity `g` (mm/s²): the speed whose hop lasts tc
+    /// (at least [`MIN_HOP`]), and in a dissipative scene at least v_el (slower contacts
+    /// are elastic, so they would never slow down below it on their own). A disk that its
+    /// supports hold and that leaves a contact slower than this comes to rest.
+    #[inline]
+    pub fn rest_speed(&self, g: f64) -> f64 {
+        let hop = self.hop_speed(g);
+        if self.dissipative {
+            hop.max(self.v_el)
+        } else {
+            hop
+        }
+    }
+
+    /// The hop guard, mm/s: the least normal speed a disk leaves a support with when an
+    /// acceleration `push` (mm/s², > 0) presses it onto it and it does not come to rest
+    /// (sliding down a leaning wall, off the top of another disk): the speed whose hop
+    /// lasts tc (at least [`MIN_HOP`]). At most ½·speed² of energy goes in per hop, and the
+    /// disk slides off in at most one event per tc instead of infinitely many.
+    #[inline]
+    pub fn hop_speed(&self, push: f64) -> f64 {
         0.5 * push * self.tc.max(MIN_HOP)
     }
 }

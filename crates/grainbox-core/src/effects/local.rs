@@ -65,6 +65,10 @@ impl Slot {
 
 /// A disk at the moment it touches a local, with what a bounce may depend on.
 pub struct Touch<'a> {
+    /// Centre x of the disk, mm.
+    pub x: f64,
+    /// Centre y of the disk, mm.
+    pub y: f64,
     /// Velocity x of the disk, mm/s.
     pub vx: f64,
     /// Velocity y of the disk, mm/s.
@@ -81,15 +85,82 @@ pub struct Touch<'a> {
     pub rng: &'a mut SimRng,
 }
 
+/// A support that a bounce pressed the disk against: what the resting-contact treatment
+/// and the hop guard ([`crate::effects::CollapseGuard::rest_speed`]) need to know.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Support {
+    /// Unit normal of the support, pointing to the disk.
+    pub normal: (f64, f64),
+    /// Velocity of the support, mm/s.
+    pub velocity: (f64, f64),
+    /// How hard gravity (less the support's own acceleration) presses the disk onto the
+    /// support, along the normal, mm/s² (≤ 0: it does not).
+    pub push: f64,
+}
+
+/// The outcome of a contact: the disk's new velocity, and the support it was pressed
+/// against, if any.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounce {
+    /// New velocity (vx, vy), mm/s.
+    pub v: (f64, f64),
+    /// The support, for a contact that gravity presses shut.
+    pub support: Option<Support>,
+}
+
+/// Whether a local lets a disk that touches it come to rest
+/// ([`LocalEffect::rest_contact`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RestContact {
+    /// Not touching, or touching without holding or hindering rest (the top wall).
+    None,
+    /// Touching; the support's unit normal (pointing to the disk) holds the disk up.
+    Holds((f64, f64)),
+    /// Touching a local that would move relative to a disk at rest: no rest here.
+    Forbids,
+}
+
 /// What every local provides to the scheduler.
 pub trait LocalEffect {
     /// Time from local time `now` until disk `d` (at time `now`) touches this local under
-    /// gravity `g` (mm/s²), s ([`crate::dynamics::NEVER`] for never).
-    fn contact_time(&self, d: &Disk, g: f64, now: f64) -> f64;
+    /// gravity `g` (mm/s²), s ([`crate::dynamics::NEVER`] for never). A local whose search
+    /// is costly may stop at `cap` s (the disk has an earlier event; it is asked again
+    /// after it), and may return an earlier time to look again: its bounce must then find
+    /// the disk not touching and return `None`.
+    fn contact_time(&self, d: &Disk, g: f64, now: f64, cap: f64) -> f64;
 
-    /// The disk's new velocity (vx, vy) in mm/s after the contact `touch`, or `None` when
-    /// the contact leaves it unchanged (no velocity change is recorded at all).
-    fn bounce(&self, touch: Touch<'_>) -> Option<(f64, f64)>;
+    /// The outcome of the contact `touch`, or `None` when the contact leaves the disk
+    /// unchanged (not touching, or already moving away: no velocity change is recorded).
+    fn bounce(&self, touch: Touch<'_>) -> Option<Bounce>;
+
+    /// Whether a disk centred at (x, y) that touches this local (a gap of at most `touch`
+    /// mm) at local time `now` can rest on it under gravity `g`. `moving` is whether disks
+    /// at rest move with the base (a piston): a local fixed in space that they would slide
+    /// along or into forbids rest.
+    fn rest_contact(
+        &self,
+        _x: f64,
+        _y: f64,
+        _g: f64,
+        _now: f64,
+        _touch: f64,
+        _moving: bool,
+    ) -> RestContact {
+        RestContact::None
+    }
+
+    /// Time from `now` until a disk at rest on the moving base, centred at `x` mm and at
+    /// height `y_frame` mm above the base surface, touches this local, s. Only asked with
+    /// a piston base, where disks at rest move with it.
+    fn carried_contact_time(
+        &self,
+        _x: f64,
+        _y_frame: f64,
+        _piston: &super::piston::Piston,
+        _now: f64,
+    ) -> f64 {
+        crate::dynamics::NEVER
+    }
 
     /// Whether a disk centred anywhere in `cell` can touch this local before it leaves
     /// the cell: the local passes within `reach` mm of the cell (the disk radius plus a
@@ -151,17 +222,45 @@ macro_rules! register_locals {
 
             /// See [`LocalEffect::contact_time`].
             #[inline(always)]
-            pub fn contact_time(&self, d: &Disk, g: f64, now: f64) -> f64 {
+            pub fn contact_time(&self, d: &Disk, g: f64, now: f64, cap: f64) -> f64 {
                 match self {
-                    $(Self::$kind(l) => LocalEffect::contact_time(l, d, g, now),)+
+                    $(Self::$kind(l) => LocalEffect::contact_time(l, d, g, now, cap),)+
                 }
             }
 
             /// See [`LocalEffect::bounce`].
             #[inline(always)]
-            pub fn bounce(&self, touch: Touch<'_>) -> Option<(f64, f64)> {
+            pub fn bounce(&self, touch: Touch<'_>) -> Option<Bounce> {
                 match self {
                     $(Self::$kind(l) => LocalEffect::bounce(l, touch),)+
+                }
+            }
+
+            /// See [`LocalEffect::rest_contact`].
+            pub fn rest_contact(
+                &self,
+                x: f64,
+                y: f64,
+                g: f64,
+                now: f64,
+                touch: f64,
+                moving: bool,
+            ) -> RestContact {
+                match self {
+                    $(Self::$kind(l) => LocalEffect::rest_contact(l, x, y, g, now, touch, moving),)+
+                }
+            }
+
+            /// See [`LocalEffect::carried_contact_time`].
+            pub fn carried_contact_time(
+                &self,
+                x: f64,
+                y_frame: f64,
+                piston: &super::piston::Piston,
+                now: f64,
+            ) -> f64 {
+                match self {
+                    $(Self::$kind(l) => LocalEffect::carried_contact_time(l, x, y_frame, piston, now),)+
                 }
             }
 

@@ -45,12 +45,15 @@ mod side_wall;
 mod top_wall;
 
 pub use base::Base;
-pub use disk_disk::DiskDisk;
+pub use disk_disk::{DiskDisk, RESTING_PAIR_STEPS, RESTING_PAIR_TOLERANCE, RestingPair};
 pub use friction::Friction;
 pub use guard::{CollapseGuard, MIN_HOP};
-pub use local::{Local, LocalEffect, LocalKind, Locals, MAX_LOCALS, PerLocalKind, Slot, Touch};
+pub use local::{
+    Bounce, Local, LocalEffect, LocalKind, Locals, MAX_LOCALS, PerLocalKind, RestContact, Slot,
+    Support, Touch,
+};
 pub use pending_change::PendingChange;
-pub use piston::Piston;
+pub use piston::{PISTON_STEPS, PISTON_TOLERANCE, Piston};
 pub use restitution::Restitution;
 pub use side_wall::SideWall;
 pub use top_wall::TopWall;
@@ -98,7 +101,7 @@ impl Effects {
             disk_disk: DiskDisk {
                 restitution: Restitution::new(p.alpha),
             },
-            guard: CollapseGuard::new(p.tc, p.v_el),
+            guard: CollapseGuard::new(p.tc, p.v_el, p.dissipative()),
             locals,
             friction: (p.friction > 0.0).then(|| Friction::new(p.friction, p.friction_dt)),
         }

@@ -1,13 +1,28 @@
 //! The sinusoidal piston y_p(t) = A·sin(ω t + φ₀): its motion, the contact time of a disk
-//! flying on a parabola (a bracketed, never-skipping root search), and the moments it
-//! rises through a given height (for parameter changes that must wait for it).
+//! flying on a parabola, and the moments it passes a given height (for parameter changes
+//! that must wait for it, for disks resting on it, and for when it leaves them behind).
+//!
+//! # The contact search
+//! The gap h(t) = y(t) − σ/2 − y_p(t) between a parabola and the sinusoid has
+//! h″ ≥ −(g + Aω²), so conservative advancement ([`first_root_bounded`]) never skips its
+//! first root. It only runs where a contact is possible at all: while the disk's bottom
+//! is inside the piston's band [−A, A], whose entry and exit times are analytic
+//! ([`band_intervals`]); the flight above the band costs nothing. It stops at the disk's
+//! current best event time (`cap`: anything later is looked for again after that event)
+//! and after [`PISTON_STEPS`] steps, in which case it returns the time it reached as a
+//! time to look again: the bounce then finds the disk not touching and does nothing
+//! ([`crate::effects::Base`]), so a disk is never bounced in mid-air.
 
 use super::restitution::Restitution;
-use crate::dynamics::{NEVER, first_root_bounded, plane_contact_time};
+use crate::dynamics::{Found, NEVER, band_intervals, first_root_bounded};
 use crate::geometry::RADIUS;
 
 /// Gap (mm) below which a disk counts as touching the piston.
-const PISTON_TOLERANCE: f64 = 1e-10;
+pub const PISTON_TOLERANCE: f64 = 1e-10;
+
+/// Conservative steps one prediction may spend on the piston; past them it looks again
+/// later (a grazing disk, or one hovering in the band for many periods).
+pub const PISTON_STEPS: u32 = 64;
 
 /// A sinusoidal piston y_p(t) = amp·sin(ω t + phase0) (local time t).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -35,41 +50,62 @@ impl Piston {
         self.amp * self.omega * libm::cos(self.omega * t + self.phase0)
     }
 
+    /// Acceleration of the piston at local time `t`, mm/s².
+    #[inline]
+    pub fn acceleration(&self, t: f64) -> f64 {
+        -self.omega * self.omega * self.height(t)
+    }
+
     /// Bound on the piston's acceleration, mm/s².
     pub fn max_acceleration(&self) -> f64 {
         self.amp * self.omega * self.omega
     }
 
-    /// Time from `now` until a disk at height `y` with vertical velocity `vy` under
-    /// gravity `g` first touches the piston: the first crossing of a parabola and a
-    /// sinusoid, bracketed between the times the parabola enters the piston's band
-    /// [−amp, amp] and leaves it, found by conservative advancement (never skips a root).
-    pub fn contact_time(&self, y: f64, vy: f64, g: f64, now: f64) -> f64 {
-        let gap_top = y - RADIUS - self.amp;
-        let t_enter = if gap_top <= 0.0 {
-            0.0
+    /// Where the search for a disk at height `y` (mm) with vertical velocity `vy` (mm/s)
+    /// under gravity `g` (mm/s²), at local time `now`, ends: the time from `now` of the
+    /// first contact, a time to look again, or nothing before `cap` s.
+    pub fn search(&self, y: f64, vy: f64, g: f64, now: f64, cap: f64) -> Found {
+        let bottom = y - RADIUS;
+        let pad = 1e-9 * (1.0 + self.amp);
+        let (lo, hi) = (-self.amp - pad, self.amp + pad);
+        let windows = if bottom < lo {
+            // Below the lowest piston position (round-off): look from now on.
+            [Some((0.0, cap)), None]
         } else {
-            plane_contact_time(gap_top, vy, -g)
+            band_intervals(bottom, vy, g, lo, hi)
         };
-        if t_enter == NEVER {
-            return NEVER;
-        }
-        let t_leave = plane_contact_time(y - RADIUS + self.amp, vy, -g);
+        let gap = |s: f64| {
+            let phase = self.omega * (now + s) + self.phase0;
+            let (sin, cos) = (libm::sin(phase), libm::cos(phase));
+            let w = self.omega;
+            (
+                bottom + (vy - 0.5 * g * s) * s - self.amp * sin,
+                vy - g * s - self.amp * w * cos,
+                -g + self.amp * w * w * sin,
+            )
+        };
         let curvature = g + self.max_acceleration();
-        let h = |s: f64| {
-            let t = t_enter + s;
-            let gap = y + (vy - 0.5 * g * t) * t - RADIUS - self.height(now + t);
-            let slope = vy - g * t - self.velocity(now + t);
-            (gap, slope)
-        };
-        let span = if t_leave == NEVER {
-            // Only without gravity: the disk drifts down through the band forever.
-            1e12
-        } else {
-            (t_leave - t_enter).max(0.0) * (1.0 + 1e-9) + 1e-12
-        };
-        let s = first_root_bounded(h, curvature, span, PISTON_TOLERANCE);
-        if s == NEVER { NEVER } else { t_enter + s }
+        let mut budget = PISTON_STEPS;
+        for (start, end) in windows.into_iter().flatten() {
+            if start > cap {
+                break;
+            }
+            match first_root_bounded(gap, curvature, (start, end.min(cap)), PISTON_TOLERANCE, &mut budget) {
+                Found::Clear => continue,
+                found => return found,
+            }
+        }
+        Found::Clear
+    }
+
+    /// Time from `now` until a disk at height `y` with vertical velocity `vy` under gravity
+    /// `g` touches the piston, or an earlier time to look again ([`Piston::search`]);
+    /// [`NEVER`] when there is no contact within `cap` s.
+    pub fn contact_time(&self, y: f64, vy: f64, g: f64, now: f64, cap: f64) -> f64 {
+        match self.search(y, vy, g, now, cap) {
+            Found::Root(t) | Found::Budget(t) => t,
+            Found::Clear => NEVER,
+        }
     }
 
     /// Local time of the next moment after `now` at which the piston rises through
@@ -83,6 +119,31 @@ impl Piston {
         let phase = self.omega * now + self.phase0;
         let k = libm::ceil((phase - target) / tau);
         ((target + k * tau - self.phase0) / self.omega).max(now)
+    }
+
+    /// Local time of the next moment at or after `now` at which the piston passes height
+    /// `h` (mm) moving up (`rising`) or down; [`NEVER`] when it does not move or does not
+    /// pass `h` (|h| at least the amplitude, to round-off: turning there is no pass).
+    pub fn next_pass(&self, h: f64, rising: bool, now: f64) -> f64 {
+        if self.omega == 0.0 || !(h.abs() < self.amp * (1.0 - 1e-12)) {
+            return NEVER;
+        }
+        let tau = 2.0 * std::f64::consts::PI;
+        let s = libm::asin(h / self.amp);
+        let target = if rising { s } else { std::f64::consts::PI - s };
+        let phase = self.omega * now + self.phase0;
+        let k = libm::ceil((phase - target) / tau);
+        ((target + k * tau - self.phase0) / self.omega).max(now)
+    }
+
+    /// Height above which the piston decelerates faster than gravity `g` pulls (it leaves
+    /// a disk resting on it behind), mm: g/ω² (∞ for a piston that does not move).
+    pub fn release_height(&self, g: f64) -> f64 {
+        if self.omega == 0.0 {
+            NEVER
+        } else {
+            g / (self.omega * self.omega)
+        }
     }
 
     /// The phase (rad) at which a piston of amplitude `amp` stands where this one stands

@@ -1,7 +1,8 @@
 //! A side wall: a plane at x = 0 or x = `lx` (possibly leaning by `wall_angle`), with
 //! normal restitution α_w under the collapse guards; the tangential velocity is kept.
 
-use super::local::{LocalEffect, Touch};
+use super::local::{Bounce, LocalEffect, RestContact, Support, Touch};
+use super::piston::Piston;
 use super::restitution::Restitution;
 use crate::disk::Disk;
 use crate::geometry::{Plane, RADIUS, Rect};
@@ -17,28 +18,60 @@ pub struct SideWall {
 
 impl LocalEffect for SideWall {
     #[inline(always)]
-    fn contact_time(&self, d: &Disk, g: f64, _now: f64) -> f64 {
+    fn contact_time(&self, d: &Disk, g: f64, _now: f64, _cap: f64) -> f64 {
         self.plane.contact_time(d.x, d.y, d.vx, d.vy, g)
     }
 
-    /// The normal component is reversed and scaled by α_w (1 under the guards). A disk
-    /// that gravity presses against a leaning wall leaves with at least the guards'
-    /// floor speed, so it hops instead of touching infinitely often.
+    /// The normal component is reversed and scaled by α_w (1 under the guards). A leaning
+    /// wall that gravity presses the disk against is its support: a slow contact there
+    /// rests (in a corner) or hops ([`crate::effects::CollapseGuard::rest_speed`]) instead
+    /// of touching infinitely often.
     #[inline(always)]
-    fn bounce(&self, touch: Touch<'_>) -> Option<(f64, f64)> {
+    fn bounce(&self, touch: Touch<'_>) -> Option<Bounce> {
         let p = &self.plane;
         let vn = p.nx * touch.vx + p.ny * touch.vy;
         let push = touch.g * p.ny; // gravity towards the wall, when positive
-        let mut out = if vn < 0.0 {
+        let out = if vn < 0.0 {
             -self.restitution.coefficient(touch.guard, -vn, touch.since) * vn
         } else {
             vn
         };
-        if push > 0.0 {
-            out = out.max(touch.guard.floor_speed(push));
-        }
         let dv = out - vn;
-        Some((touch.vx + dv * p.nx, touch.vy + dv * p.ny))
+        Some(Bounce {
+            v: (touch.vx + dv * p.nx, touch.vy + dv * p.ny),
+            support: (push > 0.0).then_some(Support {
+                normal: (p.nx, p.ny),
+                velocity: (0.0, 0.0),
+                push,
+            }),
+        })
+    }
+
+    /// A wall holds a disk that touches it (with another support: alone it lets it slide);
+    /// a leaning wall forbids rest on a moving base, whose disks would slide along it.
+    fn rest_contact(
+        &self,
+        x: f64,
+        y: f64,
+        _g: f64,
+        _now: f64,
+        touch: f64,
+        moving: bool,
+    ) -> RestContact {
+        let p = &self.plane;
+        if p.distance(x, y) - RADIUS > touch {
+            RestContact::None
+        } else if moving && p.ny != 0.0 {
+            RestContact::Forbids
+        } else {
+            RestContact::Holds((p.nx, p.ny))
+        }
+    }
+
+    /// A disk moving up and down with the piston meets a leaning wall when the piston
+    /// passes the height that brings it there (moving towards the wall).
+    fn carried_contact_time(&self, x: f64, y_frame: f64, piston: &Piston, now: f64) -> f64 {
+        self.plane.carried_contact_time(x, y_frame, piston, now)
     }
 
     fn reaches(&self, cell: &Rect, reach: f64) -> bool {

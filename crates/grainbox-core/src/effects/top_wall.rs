@@ -1,7 +1,8 @@
 //! The top wall at y = `ly`: elastic (the paper's setup). A scene with an open top has
 //! no top wall at all.
 
-use super::local::{LocalEffect, Touch};
+use super::local::{Bounce, LocalEffect, RestContact, Touch};
+use super::piston::Piston;
 use crate::disk::Disk;
 use crate::geometry::{Plane, RADIUS, Rect};
 
@@ -14,15 +15,40 @@ pub struct TopWall {
 
 impl LocalEffect for TopWall {
     #[inline(always)]
-    fn contact_time(&self, d: &Disk, g: f64, _now: f64) -> f64 {
+    fn contact_time(&self, d: &Disk, g: f64, _now: f64, _cap: f64) -> f64 {
         self.plane.contact_time(d.x, d.y, d.vx, d.vy, g)
     }
 
     /// Elastic: v_y is reversed when the disk moves up; a disk already moving down
     /// (round-off at the contact) is left alone.
     #[inline(always)]
-    fn bounce(&self, touch: Touch<'_>) -> Option<(f64, f64)> {
-        (touch.vy > 0.0).then_some((touch.vx, -touch.vy))
+    fn bounce(&self, touch: Touch<'_>) -> Option<Bounce> {
+        (touch.vy > 0.0).then_some(Bounce {
+            v: (touch.vx, -touch.vy),
+            support: None,
+        })
+    }
+
+    /// Never a support; on a moving base a disk at rest that touches it would be pushed
+    /// into it.
+    fn rest_contact(
+        &self,
+        x: f64,
+        y: f64,
+        _g: f64,
+        _now: f64,
+        touch: f64,
+        moving: bool,
+    ) -> RestContact {
+        if moving && self.plane.distance(x, y) - RADIUS <= touch {
+            RestContact::Forbids
+        } else {
+            RestContact::None
+        }
+    }
+
+    fn carried_contact_time(&self, x: f64, y_frame: f64, piston: &Piston, now: f64) -> f64 {
+        self.plane.carried_contact_time(x, y_frame, piston, now)
     }
 
     fn reaches(&self, cell: &Rect, reach: f64) -> bool {

@@ -85,6 +85,11 @@ pub fn run_checked(sim: &mut Simulation, events: u64, chunks: u64) {
         let v = sim.validate();
         assert!(v.is_clean(), "after chunk {k}: {v:?} at t = {}", sim.time());
         let (dt, counted) = (sim.time() - t0, sim.counters().total() - c0);
+        if end == RunEnd::Idle {
+            // Every disk at rest on a fixed base: nothing will ever happen again.
+            assert_eq!(sim.resting(), sim.len(), "idle with disks in flight");
+            break;
+        }
         assert_eq!(
             end,
             RunEnd::Events,

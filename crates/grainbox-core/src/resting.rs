@@ -1,0 +1,680 @@
+//! Resting contacts: a disk that comes to rest on the base, in a pile or against a wall
+//! is followed exactly, at rest, until something knocks it off or its support goes away,
+//! instead of hopping once per tc (10⁵ events per disk per simulated second, 10⁹ with
+//! tc = 0) or colliding without end inside a pile.
+//!
+//! # The rules
+//! - **Coming to rest.** After a contact, a disk whose velocity relative to the base is
+//!   below the rest speed in both components (v_rest = max(v_el, ½·g·tc) in a dissipative
+//!   scene, [`crate::effects::CollapseGuard::rest_speed`]) comes to rest if the supports
+//!   it touches (within ε = 2·v_rest²/g, the height such a disk could still hop) hold it
+//!   up: the elastic floor or a pushing piston, side walls, disks already at rest; held
+//!   means that the upward vertical lies in the cone of their normals (a frictionless disk
+//!   is in equilibrium there). It then stays exactly where it is; on a piston it rides
+//!   with it. It loses its last ≤ ½·v_rest² of kinetic energy (less than 10⁻⁷ of v0² in
+//!   the paper's scenes).
+//! - **Staying at rest.** A disk at rest has no events of its own on a fixed base; riding
+//!   the piston it crosses cell rows and may meet a leaning wall, and its neighbours in
+//!   flight predict their contacts with it ([`crate::effects::RestingPair`]). An impact
+//!   slower than the rest speed, or one its own supports block (a jammed pile is rigid),
+//!   is taken by the support: the resting disk stays, the flying one bounces off it as
+//!   off a wall (the momentum goes to the base).
+//! - **Leaving rest.** A faster impact, or a wall it rides into, sets it flying again,
+//!   and with it every disk at rest that it held up (touching it from above), and so on
+//!   up the pile. A piston that decelerates faster than g (it rises through g/ω², only
+//!   when Γ > 1) leaves all of them behind at that moment.
+//! - **The hop guard.** A slow contact that gravity presses shut but whose supports do
+//!   not hold the disk (a leaning wall alone, the top of another disk) leaves with at
+//!   least the rest speed: a hop of at least tc (or 2·v_el/g), so the disk slides off in
+//!   a bounded number of events, and at most ½·v_rest² of energy goes in per hop.
+//!
+//! # The bound
+//! A pile at rest on a fixed base costs no events at all. Riding a piston with Γ ≤ 1
+//! each disk at rest crosses at most 2·(2A/s + 1) cell rows of height s per period, so a
+//! pile costs at most 2·f·(2A/s + 1) events per disk per simulated second (≈ 10 for the
+//! 2 Hz, A = 1 mm piston of the hard cases). Settling, and a piston with Γ > 1 that throws
+//! the pile every period, cost what the flying disks cost.
+
+use crate::cells::NONE;
+use crate::dynamics::NEVER;
+use crate::effects::{LocalKind, RestContact, Support};
+use crate::geometry::SIGMA;
+use crate::simulation::Simulation;
+
+/// Most supports a disk can touch at once (six disks around it, two walls, the base).
+const MAX_SUPPORTS: usize = 12;
+
+/// Most disks that come to rest together ([`Simulation::group_rest`]).
+const MAX_GROUP: usize = 32;
+
+/// Most constraints of one plastic multi-contact ([`project_feasible`]).
+const MAX_PROJECTED: usize = 10;
+
+/// How a contact ended for the disk in flight ([`Simulation::land`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Landing {
+    /// It came to rest (the rest kick was booked as the base's impulse).
+    Rest,
+    /// It flies on with this velocity (mm/s).
+    Flying((f64, f64)),
+}
+
+/// Whether the upward vertical lies in the cone of the support normals (pointing to the
+/// disk): a frictionless disk pressed down by gravity is then in equilibrium.
+fn holds_up(normals: &[(f64, f64)]) -> bool {
+    for (k, &(ax, ay)) in normals.iter().enumerate() {
+        if ax == 0.0 && ay > 0.0 {
+            return true;
+        }
+        for &(bx, by) in &normals[k + 1..] {
+            // ŷ = a·n_a + b·n_b with a, b ≥ 0.
+            let det = ax * by - ay * bx;
+            if det != 0.0 {
+                let (a, b) = (-bx / det, ax / det);
+                if a >= 0.0 && b >= 0.0 {
+                    return true;
+                }
+            }
+        }
+    }
+    false
+}
+
+/// The velocity nearest to `v` that approaches none of `supports` ((unit normal towards
+/// the disk, support velocity) each), `None` when there is none.
+fn nearest_feasible(supports: &[((f64, f64), (f64, f64))], v: (f64, f64)) -> Option<(f64, f64)> {
+    let mut rows = [([0.0; 2], 0.0); MAX_SUPPORTS];
+    for (k, &((nx, ny), (sx, sy))) in supports.iter().enumerate() {
+        rows[k] = ([nx, ny], nx * sx + ny * sy);
+    }
+    project_feasible([v.0, v.1], &rows[..supports.len()]).map(|w| (w[0], w[1]))
+}
+
+/// The point nearest to `v` that satisfies `a·w ≥ b` for every row (a, b) of `rows` (the
+/// plastic outcome of a contact with several supports at once, for one disk in 2-D or a
+/// pair in 4-D: equal masses make the kinetic-energy metric Euclidean); `None` when there
+/// is none. The nearest point lies on the faces of an active set of at most `D` rows: a
+/// small exact search over them (at most [`MAX_PROJECTED`] rows are taken).
+pub(crate) fn project_feasible<const D: usize>(
+    v: [f64; D],
+    rows: &[([f64; D], f64)],
+) -> Option<[f64; D]> {
+    let rows = &rows[..rows.len().min(MAX_PROJECTED)];
+    let scale = 1.0 + v.iter().map(|x| x.abs()).sum::<f64>()
+        + rows.iter().map(|r| r.1.abs()).sum::<f64>();
+    let feasible = |w: &[f64; D]| {
+        rows.iter().all(|(a, b)| {
+            let dot: f64 = (0..D).map(|k| a[k] * w[k]).sum();
+            dot - b >= -1e-12 * scale
+        })
+    };
+    if feasible(&v) {
+        return Some(v);
+    }
+    let m = rows.len();
+    let mut best: Option<([f64; D], f64)> = None;
+    // Every non-empty subset of at most D rows, as a bit mask.
+    for mask in 1u32..(1 << m) {
+        let k = mask.count_ones() as usize;
+        if k > D {
+            continue;
+        }
+        let active: Vec<usize> = (0..m).filter(|&r| mask & (1 << r) != 0).collect();
+        // w = v − Σ λ_r a_r with the active rows met exactly: G λ = A v − b, G = A Aᵀ.
+        let mut g = [[0.0; 5]; 4];
+        for (p, &r) in active.iter().enumerate() {
+            for (q, &c) in active.iter().enumerate() {
+                g[p][q] = (0..D).map(|x| rows[r].0[x] * rows[c].0[x]).sum();
+            }
+            let av: f64 = (0..D).map(|x| rows[r].0[x] * v[x]).sum();
+            g[p][4] = av - rows[r].1;
+        }
+        let Some(lambda) = solve(&mut g, k) else {
+            continue;
+        };
+        let mut w = v;
+        for (p, &r) in active.iter().enumerate() {
+            for x in 0..D {
+                w[x] -= lambda[p] * rows[r].0[x];
+            }
+        }
+        let d: f64 = (0..D).map(|x| (w[x] - v[x]).powi(2)).sum();
+        if feasible(&w) && best.is_none_or(|(_, b)| d < b) {
+            best = Some((w, d));
+        }
+    }
+    best.map(|(w, _)| w)
+}
+
+/// Solves the k × k system in the first k rows of `g` (column 4 holds the right-hand
+/// side) by Gaussian elimination with partial pivoting; `None` when it is singular.
+fn solve(g: &mut [[f64; 5]; 4], k: usize) -> Option<[f64; 4]> {
+    for c in 0..k {
+        let p = (c..k).max_by(|&a, &b| g[a][c].abs().total_cmp(&g[b][c].abs()))?;
+        if g[p][c].abs() < 1e-14 {
+            return None;
+        }
+        g.swap(c, p);
+        for r in 0..k {
+            if r != c {
+                let f = g[r][c] / g[c][c];
+                for x in c..5 {
+                    g[r][x] -= f * g[c][x];
+                }
+            }
+        }
+    }
+    let mut out = [0.0; 4];
+    for r in 0..k {
+        out[r] = g[r][4] / g[r][r];
+    }
+    Some(out)
+}
+
+impl Simulation {
+    /// Whether disks can come to rest at all (gravity on).
+    #[inline(always)]
+    fn rest_possible(&self) -> bool {
+        self.effects.gravity > 0.0
+    }
+
+    /// The gap (mm) within which a disk counts as touching a support, for a disk leaving
+    /// a contact with speed `speed` (mm/s) relative to the base: twice the height it could
+    /// hop at the rest speed, or the way it goes in tc, whichever is larger (a disk in a
+    /// lasting contact rattles in a gap of about that size).
+    pub(super) fn rest_touch(&self, speed: f64) -> f64 {
+        let g = self.effects.gravity;
+        let v = self.effects.guard.rest_speed(g);
+        (2.0 * v * v / g).max(speed * self.effects.guard.tc).clamp(1e-9, 1e-3)
+    }
+
+    /// The speed (mm/s) below which a disk in a lasting contact cannot climb out of the cup
+    /// its neighbours form: √(2·g·(1 − √3/2)·σ), the rise over the top of a neighbour.
+    fn trap_speed(&self) -> f64 {
+        (2.0 * self.effects.gravity * (1.0 - 0.75f64.sqrt()) * SIGMA).sqrt()
+    }
+
+    /// Height and velocity of the base surface now.
+    #[inline]
+    fn base_motion(&self) -> (f64, f64) {
+        self.effects
+            .base()
+            .map_or((0.0, 0.0), |b| (b.height(self.now), b.velocity(self.now)))
+    }
+
+    /// Disk `i` (in flight, at the current time) leaves a contact with velocity `v`. A
+    /// contact that `support` presses shut leaves with at least the hop speed (the hop
+    /// guard); the other fixed supports it touches confine it (a contact with several at
+    /// once is plastic on the others); then it comes to rest if it is held and either slow
+    /// (below the rest speed) or in a lasting contact (its previous collision less than tc
+    /// ago) too slow to leave its cup. Otherwise the new velocity is recorded.
+    pub(super) fn land(&mut self, i: usize, v: (f64, f64), support: Option<Support>) -> Landing {
+        if self.resting[i] {
+            // Brought to rest with a neighbour it holds up, during this same contact.
+            return Landing::Rest;
+        }
+        let mut v = v;
+        if let Some(s) = support
+            && s.push > 0.0
+        {
+            let (nx, ny) = s.normal;
+            let out = (v.0 - s.velocity.0) * nx + (v.1 - s.velocity.1) * ny;
+            let least = self.effects.guard.hop_speed(s.push);
+            if out < least {
+                let dv = least - out;
+                v = (v.0 + dv * nx, v.1 + dv * ny);
+            }
+        }
+        if support.is_some() || self.n_resting > 0 {
+            v = self.confine(i, v);
+        }
+        if self.rest_possible() {
+            let g = self.effects.gravity;
+            let rest = self.effects.guard.rest_speed(g);
+            let lasting = self.now - self.disks[i].last < self.effects.guard.tc;
+            let trap = self.trap_speed();
+            let bound = if lasting { trap.max(rest) } else { rest };
+            if v.0.abs() <= bound {
+                let vy = v.1 - self.base_motion().1;
+                let speed = (v.0 * v.0 + vy * vy).sqrt();
+                let slow = v.0.abs() <= rest && vy.abs() <= rest;
+                if slow || (lasting && speed <= trap) {
+                    let touch = self.rest_touch(speed);
+                    if self.held(i, touch, None) {
+                        self.come_to_rest(i, v);
+                        return Landing::Rest;
+                    }
+                    if self.group_rest(i, v) {
+                        return Landing::Rest;
+                    }
+                }
+            }
+        }
+        self.kick(i, v.0, v.1);
+        Landing::Flying(v)
+    }
+
+    /// Whether disk `i` (in flight, slow enough to rest, not held on its own) comes to
+    /// rest with the slow disks in flight around it that hold it up and that it holds up
+    /// (frictionless arches): the group of slow disks touching it, and each other, less
+    /// every member that static supports and the other members do not hold, until all
+    /// left are held. The lowest member of a group in mid-air is never held (all its
+    /// supports are beside or above it), so no group rests in mid-air. At most
+    /// [`MAX_GROUP`] disks are considered.
+    fn group_rest(&mut self, i: usize, v: (f64, f64)) -> bool {
+        let (g, now, tc) = (self.effects.gravity, self.now, self.effects.guard.tc);
+        let (rest, trap) = (self.effects.guard.rest_speed(g), self.trap_speed());
+        let (_, vp) = self.base_motion();
+        // Members: (disk, x, y, touch, speed).
+        let mut group: Vec<(usize, f64, f64, f64)> = Vec::new();
+        let speed = (v.0 * v.0 + (v.1 - vp) * (v.1 - vp)).sqrt();
+        group.push((i, self.disks[i].x, self.disks[i].y, self.rest_touch(speed)));
+        let mut k = 0;
+        while k < group.len() && group.len() < MAX_GROUP {
+            let (_, x, y, _) = group[k];
+            k += 1;
+            let probe = crate::disk::Disk::new(x, y, 0.0, 0.0, now);
+            let (cols, rows) = self.block_at(&probe);
+            for row in rows.0..=rows.1 {
+                for col in cols.0..=cols.1 {
+                    let mut j = self.grid.head[self.grid.index(col, row)];
+                    while j != NONE {
+                        let ju = j as usize;
+                        let o = self.disks[ju];
+                        j = o.next;
+                        if group.iter().any(|m| m.0 == ju) || group.len() >= MAX_GROUP {
+                            continue;
+                        }
+                        let (ox, oy, vx, vy) = crate::dynamics::fly(o.x, o.y, o.vx, o.vy, g, now - o.t);
+                        let speed = (vx * vx + (vy - vp) * (vy - vp)).sqrt();
+                        let lasting = now - o.last < tc;
+                        let slow = vx.abs() <= rest && (vy - vp).abs() <= rest;
+                        if !(slow || (lasting && speed <= trap)) {
+                            continue;
+                        }
+                        let touch = self.rest_touch(speed);
+                        let (dx, dy) = (ox - x, oy - y);
+                        if (dx * dx + dy * dy).sqrt() - SIGMA <= touch {
+                            group.push((ju, ox, oy, touch));
+                        }
+                    }
+                }
+            }
+        }
+        if group.len() < 2 {
+            return false;
+        }
+        // Peel off the members that nothing left holds.
+        loop {
+            let mut kept = Vec::with_capacity(group.len());
+            for &(m, x, y, touch) in &group {
+                let mut probe = self.disks[m];
+                (probe.x, probe.y) = (x, y);
+                let (supports, n, forbids) = self.supports_at(&probe, None, touch);
+                let mut normals = [(0.0, 0.0); MAX_SUPPORTS + MAX_GROUP];
+                for s in 0..n {
+                    normals[s] = supports[s].0;
+                }
+                let mut count = n;
+                for &(o, ox, oy, _) in &group {
+                    let (dx, dy) = (x - ox, y - oy);
+                    let dist = (dx * dx + dy * dy).sqrt();
+                    if o != m && dist - SIGMA <= touch {
+                        normals[count] = (dx / dist, dy / dist);
+                        count += 1;
+                    }
+                }
+                if !forbids && holds_up(&normals[..count]) {
+                    kept.push((m, x, y, touch));
+                }
+            }
+            let done = kept.len() == group.len();
+            group = kept;
+            if done || group.is_empty() {
+                break;
+            }
+        }
+        if !group.iter().any(|m| m.0 == i) {
+            return false;
+        }
+        for &(m, ..) in &group {
+            if m == i {
+                self.come_to_rest(i, v);
+            } else {
+                self.sync(m);
+                let (_, _, vx, vy) = self.disk(m);
+                self.come_to_rest(m, (vx, vy));
+                self.schedule(m);
+            }
+        }
+        true
+    }
+
+    /// The fixed supports disk `i` (in flight, at the current time) touches within `touch`
+    /// mm: (their unit normals, pointing to the disk; their velocities), how many, and
+    /// whether one forbids rest.
+    pub(super) fn supports(&self, i: usize, touch: f64) -> ([((f64, f64), (f64, f64)); MAX_SUPPORTS], usize, bool) {
+        self.supports_at(&self.disks[i], None, touch)
+    }
+
+    /// The same for a disk `d` centred where it is now, leaving out disk `skip`.
+    fn supports_at(
+        &self,
+        d: &crate::disk::Disk,
+        skip: Option<usize>,
+        touch: f64,
+    ) -> ([((f64, f64), (f64, f64)); MAX_SUPPORTS], usize, bool) {
+        let (g, now) = (self.effects.gravity, self.now);
+        let moving = self.effects.base().is_some_and(|b| b.piston().is_some());
+        let (hp, vp) = self.base_motion();
+        let mut out = [((0.0, 0.0), (0.0, 0.0)); MAX_SUPPORTS];
+        let mut n = 0;
+        let mut forbids = false;
+        for local in self.effects.locals.iter() {
+            match local.rest_contact(d.x, d.y, g, now, touch, moving) {
+                RestContact::Holds(normal) if n < MAX_SUPPORTS => {
+                    let v = if local.kind() == LocalKind::Base { (0.0, vp) } else { (0.0, 0.0) };
+                    out[n] = (normal, v);
+                    n += 1;
+                }
+                RestContact::Forbids => forbids = true,
+                _ => {}
+            }
+        }
+        let (cols, rows) = self.block(d);
+        for row in rows.0..=rows.1 {
+            for col in cols.0..=cols.1 {
+                let mut j = self.grid.rest_head[self.grid.index(col, row)];
+                while j != NONE {
+                    let o = &self.disks[j as usize];
+                    let (dx, dy) = (d.x - o.x, d.y - (o.y + hp));
+                    let dist = (dx * dx + dy * dy).sqrt();
+                    if Some(j as usize) != skip && dist - SIGMA <= touch && n < MAX_SUPPORTS {
+                        out[n] = ((dx / dist, dy / dist), (0.0, vp));
+                        n += 1;
+                    }
+                    j = o.next;
+                }
+            }
+        }
+        (out, n, forbids)
+    }
+
+    /// The velocity `v` of disk `i` (in flight, at the current time) made to approach no
+    /// fixed support it touches: the plastic answer of a contact with several at once,
+    /// the nearest such velocity.
+    fn confine(&self, i: usize, v: (f64, f64)) -> (f64, f64) {
+        let (supports, n, _) = self.supports(i, 1e-9);
+        nearest_feasible(&supports[..n], v).unwrap_or(v)
+    }
+
+    /// The velocities `v` just given to disks `i` and `j` (in flight, touching, at the
+    /// current time) by their collision, made to approach neither each other nor any fixed
+    /// support either touches: near disks at rest, a collision may press one of them into
+    /// a support at once (a disk falling into a slot between its partner and a disk at
+    /// rest), and the plastic answer of the three-body contact takes the place of an
+    /// endless exchange at one instant.
+    pub(super) fn confine_pair(&self, i: usize, j: usize, v: [(f64, f64); 2]) -> [(f64, f64); 2] {
+        if self.n_resting == 0 {
+            return v;
+        }
+        let (si, ni, _) = self.supports(i, 1e-9);
+        let (sj, nj, _) = self.supports(j, 1e-9);
+        if ni + nj == 0 {
+            return v;
+        }
+        let (a, b) = (self.disks[i], self.disks[j]);
+        let (dx, dy) = (b.x - a.x, b.y - a.y);
+        let inv = 1.0 / (dx * dx + dy * dy).sqrt();
+        let n = (dx * inv, dy * inv);
+        let mut rows = [([0.0; 4], 0.0); MAX_PROJECTED];
+        // (v_b − v_a)·n ≥ 0.
+        rows[0] = ([-n.0, -n.1, n.0, n.1], 0.0);
+        let mut m = 1;
+        for &((nx, ny), (sx, sy)) in si[..ni].iter().take(MAX_PROJECTED / 2 - 1) {
+            rows[m] = ([nx, ny, 0.0, 0.0], nx * sx + ny * sy);
+            m += 1;
+        }
+        for &((nx, ny), (sx, sy)) in sj[..nj].iter().take(MAX_PROJECTED / 2) {
+            rows[m] = ([0.0, 0.0, nx, ny], nx * sx + ny * sy);
+            m += 1;
+        }
+        match project_feasible([v[0].0, v[0].1, v[1].0, v[1].1], &rows[..m]) {
+            Some(w) => [(w[0], w[1]), (w[2], w[3])],
+            None => v,
+        }
+    }
+
+    /// Whether disk `r` (at rest) is held against a push along `dir` (a unit vector) at
+    /// speed `speed` (mm/s) by the fixed supports it touches (within the way it would go
+    /// in tc): it could take less than a tenth of it. A jammed pile is rigid (hard
+    /// disks): an impact on it is taken by its supports, not passed on.
+    fn blocked(&self, r: usize, dir: (f64, f64), speed: f64) -> bool {
+        let (hp, _) = self.base_motion();
+        let d = self.disks[r];
+        // The supports of a disk at rest, in the base's frame (all at rest in it).
+        let mut probe = d;
+        probe.y += hp;
+        let touch = self.rest_touch(speed);
+        let (mut supports, n, _) = self.supports_at(&probe, Some(r), touch);
+        for s in &mut supports[..n] {
+            s.1 = (0.0, 0.0);
+        }
+        match nearest_feasible(&supports[..n], dir) {
+            Some(w) => (w.0 * w.0 + w.1 * w.1).sqrt() < 0.1,
+            None => false,
+        }
+    }
+
+    /// Whether the supports disk `i` (in flight, at the current time) touches, within
+    /// `touch` mm, hold it up, with one more support of normal `extra` if given.
+    fn held(&self, i: usize, touch: f64, extra: Option<(f64, f64)>) -> bool {
+        let (supports, n, forbids) = self.supports(i, touch);
+        let mut normals = [(0.0, 0.0); MAX_SUPPORTS + 1];
+        for k in 0..n {
+            normals[k] = supports[k].0;
+        }
+        let mut m = n;
+        if let Some(e) = extra {
+            normals[m] = e;
+            m += 1;
+        }
+        !forbids && holds_up(&normals[..m])
+    }
+
+    /// Disk `i` (in flight, at the current time) comes to rest where it is, from the
+    /// velocity `v` a contact just gave it.
+    fn come_to_rest(&mut self, i: usize, v: (f64, f64)) {
+        let (hp, vp) = self.base_motion();
+        self.kick(i, 0.0, vp);
+        let g = self.effects.gravity;
+        let base = LocalKind::Base as usize;
+        self.impulses.given[base] += vp - v.1;
+        // From now on the base holds the disk against gravity: g·dt plus the change of its
+        // velocity, settled when it takes off (`impulses()` adds the running part).
+        self.impulses.given[base] -= g * self.time() + vp;
+        self.unlink(i);
+        self.resting[i] = true;
+        self.n_resting += 1;
+        let d = &mut self.disks[i];
+        d.vx = 0.0;
+        d.vy = 0.0;
+        d.y -= hp;
+        let (cell, y_frame) = (d.cell as usize, d.y);
+        self.link(i, cell);
+        let riding = self.effects.base().is_some_and(|b| b.piston().is_some());
+        if let Some(obs) = &mut self.observables {
+            obs.rest(y_frame, riding);
+        }
+        if self.n_resting == 1 {
+            self.release_next = self.next_release();
+        }
+    }
+
+    /// Local time at which the piston next leaves the disks at rest on it behind.
+    fn next_release(&self) -> f64 {
+        match self.effects.base().and_then(|b| b.piston()) {
+            Some(p) => p.next_pass(p.release_height(self.effects.gravity), true, self.now),
+            None => NEVER,
+        }
+    }
+
+    /// Disk `i` (at rest) takes off with the base's velocity; it is not re-predicted.
+    fn take_off(&mut self, i: usize) {
+        let (hp, vp) = self.base_motion();
+        self.unlink(i);
+        self.resting[i] = false;
+        self.n_resting -= 1;
+        let now = self.now;
+        let d = &mut self.disks[i];
+        let y_frame = d.y;
+        d.y += hp;
+        d.vy = vp;
+        d.t = now;
+        d.count = d.count.wrapping_add(1);
+        let cell = d.cell as usize;
+        self.link(i, cell);
+        let base = LocalKind::Base as usize;
+        self.impulses.given[base] += self.effects.gravity * self.time() + vp;
+        let riding = self.effects.base().is_some_and(|b| b.piston().is_some());
+        if let Some(obs) = &mut self.observables {
+            obs.take_off(y_frame, riding);
+        }
+        if self.n_resting == 0 {
+            self.release_next = NEVER;
+        }
+    }
+
+    /// Disk `i` (at rest) is set flying, and with it every disk at rest that it holds up,
+    /// up the pile; all but `i` are re-predicted.
+    pub(super) fn knock_off(&mut self, i: usize) {
+        self.take_off(i);
+        let touch = self.rest_touch(0.0).max(1e-3);
+        let mut stack = vec![i];
+        while let Some(k) = stack.pop() {
+            let d = self.disks[k];
+            let (hp, _) = self.base_motion();
+            let (cols, rows) = self.block(&d);
+            let mut lifted = Vec::new();
+            for row in rows.0..=rows.1 {
+                for col in cols.0..=cols.1 {
+                    let mut j = self.grid.rest_head[self.grid.index(col, row)];
+                    while j != NONE {
+                        let o = &self.disks[j as usize];
+                        let (dx, dy) = (o.x - d.x, o.y + hp - d.y);
+                        if dy >= -touch && (dx * dx + dy * dy).sqrt() - SIGMA <= touch {
+                            lifted.push(j as usize);
+                        }
+                        j = o.next;
+                    }
+                }
+            }
+            for j in lifted {
+                self.take_off(j);
+                self.schedule(j);
+                stack.push(j);
+            }
+        }
+    }
+
+    /// The piston leaves every disk at rest behind: they all take off, and are
+    /// re-predicted.
+    pub(super) fn release_all(&mut self) {
+        let resting: Vec<usize> = (0..self.disks.len()).filter(|&i| self.resting[i]).collect();
+        for &i in &resting {
+            self.take_off(i);
+        }
+        for i in resting {
+            self.schedule(i);
+        }
+    }
+
+    /// Every disk at rest takes off, without re-predictions (before a rebuild).
+    pub(super) fn wake_all(&mut self) {
+        for i in 0..self.disks.len() {
+            if self.resting[i] {
+                self.take_off(i);
+            }
+        }
+    }
+
+    /// Disk `f` in flight meets disk `r` at rest (both at the current time): a slow impact
+    /// is taken by the support (`f` bounces off `r` as off a wall moving with the base), a
+    /// faster one knocks `r` off and the two collide as usual. A search that stopped short
+    /// (not touching, or no longer closing) re-predicts both.
+    pub(super) fn meet_resting(&mut self, f: usize, r: usize) {
+        let (df, dr) = (self.disks[f], self.disks[r]);
+        let pair = self.resting_pair(&df, &dr);
+        if !pair.closing_now() {
+            self.counters.stale += 1;
+            self.schedule(f);
+            self.schedule(r);
+            return;
+        }
+        let g = self.effects.gravity;
+        let (n, vn) = pair.normal();
+        let impact = (-vn).max(0.0);
+        if impact > self.effects.guard.rest_speed(g) && !self.blocked(r, (-n.0, -n.1), impact) {
+            self.knock_off(r);
+            self.collide_flying(f, r);
+            return;
+        }
+        let since = self.now - df.last.max(dr.last);
+        let alpha = self
+            .effects
+            .disk_disk
+            .restitution
+            .coefficient(&self.effects.guard, impact, since);
+        // The flying disk's normal velocity becomes α·impact, and at least enough for the
+        // search's own test to see the pair open.
+        let mut out = alpha * impact;
+        let mut bit = (df.vx.abs() + df.vy.abs()) * f64::EPSILON + f64::MIN_POSITIVE;
+        let mut v;
+        loop {
+            let dv = out - vn;
+            v = (df.vx + dv * n.0, df.vy + dv * n.1);
+            let after = crate::effects::RestingPair { v, ..pair };
+            if !after.closing_now() || !out.is_finite() {
+                break;
+            }
+            out += bit;
+            bit *= 2.0;
+        }
+        let (_, vp) = self.base_motion();
+        let push = self.effects.base().map_or(g, |b| b.push(g, self.now)) * n.1;
+        let landing = self.land(
+            f,
+            v,
+            Some(Support {
+                normal: n,
+                velocity: (0.0, vp),
+                push,
+            }),
+        );
+        let after = match landing {
+            Landing::Flying(w) => w.1,
+            Landing::Rest => v.1,
+        };
+        self.impulses.given[LocalKind::Base as usize] += after - df.vy;
+        self.counters.disk_disk += 1;
+        self.schedule(f);
+        self.schedule(r);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::holds_up;
+
+    #[test]
+    fn the_floor_or_a_cup_holds_a_disk_up_a_single_slope_does_not() {
+        assert!(holds_up(&[(0.0, 1.0)]));
+        let s = 0.5f64;
+        let c = (1.0 - s * s).sqrt();
+        assert!(holds_up(&[(-s, c), (s, c)]), "a cup of two disks");
+        assert!(!holds_up(&[(-s, c)]), "one disk below and to the side");
+        assert!(!holds_up(&[(-s, c), (-0.1, 0.99)]), "two on the same side");
+        assert!(holds_up(&[(1.0, 0.0), (-s, c)]), "a vertical wall and a disk");
+        assert!(!holds_up(&[(1.0, 0.0), (-1.0, 0.0)]), "two vertical walls");
+    }
+}

@@ -1,0 +1,128 @@
+//! The stall detector: a run whose clock does not move for more than [`stall_limit`]
+//! events in a row is stopped ([`crate::RunEnd::Stalled`]) with a [`Stall`] that names the
+//! last events (their disks and kinds); [`crate::Simulation::validate`] reports it, and
+//! further runs return at once until a parameter change rebuilds the state. Disks move
+//! only with the clock, so this is also "no disk moved".
+//!
+//! A correct run never trips it: simultaneous events are legitimate (a symmetric lattice
+//! of pairs colliding at one instant, a disk's collision and its partner's stale event),
+//! but they are a few per disk, far below the limit. What trips it is a loop: a pair
+//! predicted to touch again at once forever, a sampler that asks for the same instant,
+//! an inelastic collapse with the guards off whose collision times fall below the clock's
+//! resolution.
+
+use serde::Serialize;
+
+/// How many of the last events a [`Stall`] names.
+pub const STALL_TRAIL: usize = 8;
+
+/// Events in a row without the clock moving that stop a run of `n` disks: 16 per disk
+/// plus 10 000.
+pub fn stall_limit(n: usize) -> u64 {
+    16 * n as u64 + 10_000
+}
+
+/// What the stall detector saw when it stopped a run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Stall {
+    /// Global simulated time at which the clock stood still, s.
+    pub time: f64,
+    /// Events run at that instant before the run was stopped.
+    pub events: u64,
+    /// The last events, latest last: the disk (`None` for a system event or a sample)
+    /// and the kind (a counter name: `disk_disk`, `cell`, `stale`, a local's, `system`,
+    /// `sample`).
+    pub last: [Option<(Option<u32>, &'static str)>; STALL_TRAIL],
+    /// Whether the collapse guards were off in a dissipative scene (the likely cause is
+    /// then inelastic collapse).
+    pub unguarded: bool,
+}
+
+impl std::fmt::Display for Stall {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the simulation stalled at t = {} s: {} events without simulated time advancing \
+             (no disk moved); the last were",
+            self.time, self.events
+        )?;
+        let mut first = true;
+        for (disk, kind) in self.last.iter().flatten() {
+            let sep = if first { ": " } else { ", " };
+            first = false;
+            match disk {
+                Some(i) => write!(f, "{sep}{kind} of disk {i}")?,
+                None => write!(f, "{sep}{kind}")?,
+            }
+        }
+        if self.unguarded {
+            write!(
+                f,
+                "; the collapse guards are off (tc = v_el = 0): likely an inelastic collapse, \
+                 give tc or v_el a positive value"
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// The running count of events at one instant, kept by [`crate::Simulation::run`].
+pub(crate) struct StallWatch {
+    /// The local time the clock stood at.
+    at: f64,
+    /// Events since it last moved.
+    count: u64,
+    limit: u64,
+    last: [Option<(Option<u32>, &'static str)>; STALL_TRAIL],
+}
+
+impl StallWatch {
+    /// A watch over a run of `n` disks starting at local time `now`.
+    pub fn new(now: f64, n: usize) -> Self {
+        Self {
+            at: now,
+            count: 0,
+            limit: stall_limit(n),
+            last: [None; STALL_TRAIL],
+        }
+    }
+
+    /// Whether the next event should be named (the count is near the limit).
+    #[inline(always)]
+    pub fn naming(&self) -> bool {
+        self.count + STALL_TRAIL as u64 >= self.limit
+    }
+
+    /// One event (of `disk`, of kind `kind`: only read when [`StallWatch::naming`]) has
+    /// run, after which the clock reads `now`; whether the run must stop.
+    #[inline(always)]
+    pub fn after(&mut self, now: f64, disk: Option<u32>, kind: &'static str) -> bool {
+        if now != self.at {
+            self.at = now;
+            self.count = 0;
+            return false;
+        }
+        if self.naming() {
+            self.last.rotate_left(1);
+            self.last[STALL_TRAIL - 1] = Some((disk, kind));
+        }
+        self.count += 1;
+        self.count > self.limit
+    }
+
+    /// The clock's origin moved to `now` (a rebase): it moved.
+    pub fn restart(&mut self, now: f64) {
+        self.at = now;
+        self.count = 0;
+    }
+
+    /// The record of the stop at global time `time`; `unguarded`: see [`Stall::unguarded`].
+    pub fn stall(&self, time: f64, unguarded: bool) -> Stall {
+        Stall {
+            time,
+            events: self.count,
+            last: self.last,
+            unguarded,
+        }
+    }
+}

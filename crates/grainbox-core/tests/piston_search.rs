@@ -1,0 +1,247 @@
+//! The piston's contact search ([`Piston::search`]) against a brute-force scan: a fine
+//! time grid, every sign change of the gap and every local minimum found by bisection.
+//! Over random disk/piston states — Γ up to 1e4, a 1 Hz piston with disks settling on it,
+//! no gravity — the search never misses a first contact (no dip below −tolerance before
+//! the time it returns) and never reports a false one (a root it returns touches), and a
+//! time to look again is always before any contact.
+
+use grainbox_core::dynamics::{Found, NEVER};
+use grainbox_core::effects::{PISTON_TOLERANCE, Piston, Restitution};
+use grainbox_core::geometry::RADIUS;
+use grainbox_core::rng::SimRng;
+
+/// One disk/piston state: a disk at height `y` with vertical velocity `vy` under gravity
+/// `g`, the piston at local time `now`, a search capped at `cap` s.
+#[derive(Clone, Copy, Debug)]
+struct State {
+    piston: Piston,
+    y: f64,
+    vy: f64,
+    g: f64,
+    now: f64,
+    cap: f64,
+}
+
+impl State {
+    /// The gap and its slope at `t` s from now, mm and mm/s.
+    fn gap(&self, t: f64) -> (f64, f64) {
+        let p = &self.piston;
+        let phase = p.omega * (self.now + t) + p.phase0;
+        (
+            self.y - RADIUS + (self.vy - 0.5 * self.g * t) * t - p.amp * libm::sin(phase),
+            self.vy - self.g * t - p.amp * p.omega * libm::cos(phase),
+        )
+    }
+
+    /// The first time in [0, end] at which the gap falls to −`depth` or below, by brute
+    /// force, or ∞.
+    fn brute_first(&self, end: f64, depth: f64) -> f64 {
+        let p = &self.piston;
+        let period = if p.omega > 0.0 {
+            2.0 * std::f64::consts::PI / p.omega
+        } else {
+            NEVER
+        };
+        let speed = self.vy.abs() + self.g * end + p.amp * p.omega + 1e-9;
+        // Steps short against the period and against the time to cross a tenth of the
+        // band at the fastest relative speed.
+        let step = (period / 400.0)
+            .min(0.2 * (p.amp + 0.05) / speed)
+            .min(end / 200.0)
+            .max(end / 2_000_000.0);
+        let below = |t: f64| self.gap(t).0 <= -depth;
+        let mut t0 = 0.0;
+        let (mut h0, mut s0) = self.gap(0.0);
+        if h0 <= -depth {
+            return 0.0;
+        }
+        while t0 < end {
+            let t1 = (t0 + step).min(end);
+            let (h1, s1) = self.gap(t1);
+            if h1 <= -depth {
+                // Bisect the crossing.
+                let (mut a, mut b) = (t0, t1);
+                for _ in 0..80 {
+                    let m = 0.5 * (a + b);
+                    if below(m) { b = m } else { a = m }
+                }
+                return b;
+            }
+            if s0 < 0.0 && s1 > 0.0 {
+                // A minimum inside: bisect the slope, then look at the gap there.
+                let (mut a, mut b) = (t0, t1);
+                for _ in 0..80 {
+                    let m = 0.5 * (a + b);
+                    if self.gap(m).1 < 0.0 { a = m } else { b = m }
+                }
+                if below(a) {
+                    let (mut lo, mut hi) = (t0, a);
+                    for _ in 0..80 {
+                        let m = 0.5 * (lo + hi);
+                        if below(m) { hi = m } else { lo = m }
+                    }
+                    return hi;
+                }
+            }
+            (t0, h0, s0) = (t1, h1, s1);
+        }
+        let _ = h0;
+        NEVER
+    }
+}
+
+/// Which kind of state to draw.
+#[derive(Clone, Copy, Debug)]
+enum Kind {
+    /// Any gravity, Γ log-uniform in [1e-2, 1e4].
+    Driven,
+    /// A 1 Hz piston with a disk settling on it: touching or nearly, moving with it.
+    Settling,
+    /// No gravity.
+    Weightless,
+}
+
+fn log_uniform(rng: &mut SimRng, lo: f64, hi: f64) -> f64 {
+    (lo.ln() + rng.uniform() * (hi.ln() - lo.ln())).exp()
+}
+
+fn draw(rng: &mut SimRng, kind: Kind) -> State {
+    let tau = 2.0 * std::f64::consts::PI;
+    let now = 64.0 * rng.uniform();
+    let phase0 = tau * rng.uniform();
+    let (g, amp, omega) = match kind {
+        Kind::Driven => {
+            let g = log_uniform(rng, 10.0, 1e4);
+            let amp = 0.1 + 2.9 * rng.uniform();
+            let gamma = log_uniform(rng, 1e-2, 1e4);
+            (g, amp, (gamma * g / amp).sqrt())
+        }
+        Kind::Settling => (9810.0, 0.5 + 1.5 * rng.uniform(), tau),
+        Kind::Weightless => {
+            let amp = 0.1 + 2.9 * rng.uniform();
+            (0.0, amp, tau * log_uniform(rng, 1.0, 1e3))
+        }
+    };
+    let piston = Piston {
+        amp,
+        omega,
+        phase0,
+        restitution: Restitution::new(1.0),
+    };
+    let floor = piston.height(now);
+    let vp = piston.velocity(now);
+    let u = rng.uniform();
+    let gap = match kind {
+        Kind::Settling => log_uniform(rng, 1e-12, 1e-4),
+        _ if u < 0.3 => log_uniform(rng, 1e-12, 1e-3),
+        _ if u < 0.7 => (amp - floor).max(0.0) * rng.uniform(),
+        _ => (amp - floor).max(0.0) + 20.0 * rng.uniform(),
+    };
+    let w = rng.uniform();
+    let vy = match kind {
+        Kind::Settling => vp + (2.0 * rng.uniform() - 1.0) * log_uniform(rng, 1e-3, 1.0),
+        _ if w < 0.2 => vp + (2.0 * rng.uniform() - 1.0) * log_uniform(rng, 1e-6, 1.0),
+        _ if w < 0.3 => (2.0 * rng.uniform() - 1.0) * log_uniform(rng, 1e-6, 1.0),
+        _ => 1000.0 * rng.uniform() - 500.0,
+    };
+    let cap = if rng.uniform() < 0.5 {
+        NEVER
+    } else {
+        0.2 * rng.uniform()
+    };
+    State {
+        piston,
+        y: floor + RADIUS + gap,
+        vy,
+        g,
+        now,
+        cap,
+    }
+}
+
+/// The span the brute force scans when the search found nothing: up to the cap, up to
+/// the disk falling below the piston's lowest point (every contact is before it), and at
+/// most 5 s (or 20 periods without gravity).
+fn horizon(s: &State) -> f64 {
+    let p = &s.piston;
+    let bottom = s.y - RADIUS;
+    let below = if s.g > 0.0 {
+        (s.vy + (s.vy * s.vy + 2.0 * s.g * (bottom + p.amp)).sqrt()) / s.g
+    } else if s.vy < 0.0 {
+        (bottom + p.amp) / -s.vy
+    } else {
+        20.0 * 2.0 * std::f64::consts::PI / p.omega
+    };
+    s.cap.min(below * (1.0 + 1e-9) + 1e-12).min(5.0)
+}
+
+#[derive(Default, Debug)]
+struct Tally {
+    roots: usize,
+    clear: usize,
+    budget: usize,
+}
+
+/// Checks `count` random states of each kind from `seed`.
+fn check(count: usize, seed: u64) -> Tally {
+    let mut rng = SimRng::new(seed);
+    let mut tally = Tally::default();
+    // A dip this deep is a contact; the search's tolerance is PISTON_TOLERANCE.
+    let depth = 4.0 * PISTON_TOLERANCE;
+    for k in 0..count {
+        let kind = [Kind::Driven, Kind::Settling, Kind::Weightless][k % 3];
+        let s = draw(&mut rng, kind);
+        let found = s.piston.search(s.y, s.vy, s.g, s.now, s.cap);
+        match found {
+            Found::Root(t) => {
+                tally.roots += 1;
+                let (h, _) = s.gap(t);
+                assert!(
+                    h <= 2.0 * PISTON_TOLERANCE,
+                    "false contact: gap {h:e} mm at {t} s, {s:?}"
+                );
+                assert!(t <= s.cap, "root past the cap: {t} > {}, {s:?}", s.cap);
+                let first = s.brute_first(t, depth);
+                assert!(
+                    first == NEVER,
+                    "missed first contact at {first} s, search said {t} s, {s:?}"
+                );
+            }
+            Found::Budget(t) => {
+                tally.budget += 1;
+                let first = s.brute_first(t, depth);
+                assert!(
+                    first == NEVER,
+                    "look-again time {t} s is past a contact at {first} s, {s:?}"
+                );
+            }
+            Found::Clear => {
+                tally.clear += 1;
+                let end = horizon(&s);
+                let first = s.brute_first(end, depth);
+                assert!(
+                    first == NEVER,
+                    "missed contact at {first} s (scanned to {end} s), {s:?}"
+                );
+            }
+        }
+    }
+    tally
+}
+
+/// 6 000 states of the three kinds (about a second).
+#[test]
+fn piston_search_matches_brute_force() {
+    let tally = check(6_000, 1);
+    eprintln!("{tally:?}");
+    assert!(tally.roots > 1000 && tally.clear > 1000, "{tally:?}");
+}
+
+/// 120 000 states (≥ 1e5), the long version.
+#[test]
+#[ignore = "long: about a minute"]
+fn piston_search_matches_brute_force_long() {
+    let tally = check(120_000, 2);
+    eprintln!("{tally:?}");
+    assert!(tally.roots > 20_000 && tally.clear > 20_000, "{tally:?}");
+}
