@@ -12,7 +12,12 @@
 //!   means that the upward vertical lies in the cone of their normals (a frictionless disk
 //!   is in equilibrium there). It then stays exactly where it is; on a piston it rides
 //!   with it. It loses its last ≤ ½·v_rest² of kinetic energy (less than 10⁻⁷ of v0² in
-//!   the paper's scenes).
+//!   the paper's scenes). A disk in a lasting contact (its previous collision less than
+//!   tc ago: it rattles in a cup of neighbours) also comes to rest, held the same way,
+//!   when it is slower than the trap speed v_trap = √(2·g·(1 − √3/2)·σ), the speed it
+//!   would need to climb over a neighbour: it loses ≤ ½·v_trap² = g·(1 − √3/2)·σ, the
+//!   energy it could never have used to leave the cup (an inelastic collapse cut short).
+//!   The thermal wall holds no disk (each contact draws a fresh speed).
 //! - **Staying at rest.** A disk at rest has no events of its own on a fixed base; riding
 //!   the piston it crosses cell rows and may meet a leaning wall, and its neighbours in
 //!   flight predict their contacts with it ([`crate::effects::RestingPair`]). An impact
@@ -232,8 +237,9 @@ impl Simulation {
             let g = self.effects.gravity;
             let rest = self.effects.guard.rest_speed(g);
             let lasting = self.now - self.disks[i].last < self.effects.guard.tc;
-            let trap = self.trap_speed();
-            let bound = if lasting { trap.max(rest) } else { rest };
+            // The square root only for a lasting contact (rare in a gas).
+            let trap = if lasting { self.trap_speed() } else { 0.0 };
+            let bound = trap.max(rest);
             if v.0.abs() <= bound {
                 let vy = v.1 - self.base_motion().1;
                 let speed = (v.0 * v.0 + vy * vy).sqrt();

@@ -292,3 +292,92 @@ fn guards_off_with_strongly_inelastic_grains_are_refused() {
         assert_eq!(sim.state_hash(), hash);
     }
 }
+
+/// Live changes under stress: every few hundred events (drawn in 100–600) a random
+/// parameter — tilt, f, N up and down, α, α_w, wall angle, base model — takes a random
+/// value, for 1e6 events in all; `validate()` is clean after every change and after every
+/// stretch of events between two, and simulated time never stops (the stall detector
+/// would say so: `validate()` reports a stall).
+#[test]
+fn live_changes_under_stress() {
+    use grainbox_core::rng::SimRng;
+    let p = SimParams {
+        n: 300,
+        lx: 60.0,
+        ly: 120.0,
+        base: BaseModel::Piston,
+        ..SimParams::default()
+    };
+    let mut sim = Simulation::new(p, 14).expect("valid");
+    let mut rng = SimRng::new(99);
+    fn pick(rng: &mut SimRng, values: &[&'static str]) -> &'static str {
+        values[rng.below(values.len())]
+    }
+    let (mut events, mut changes, mut refused) = (0u64, 0u32, 0u32);
+    while events < EVENTS {
+        let (key, value) = match rng.below(7) {
+            0 => ("tilt", pick(&mut rng, &["0.011", "0.05", "0.13", "0.3"])),
+            1 => ("freq", pick(&mut rng, &["1", "10", "25", "45", "60"])),
+            2 => ("n", pick(&mut rng, &["50", "150", "300", "500", "800"])),
+            3 => ("alpha", pick(&mut rng, &["0.1", "0.3", "0.6", "0.9", "1"])),
+            4 => ("alpha_w", pick(&mut rng, &["0", "0.4", "0.8", "1"])),
+            5 => ("wall_angle", pick(&mut rng, &["-12", "-5", "0", "8", "12"])),
+            _ => ("base", pick(&mut rng, &["thermal", "piston", "elastic"])),
+        };
+        let before = sim.state_hash();
+        match sim.set(key, value) {
+            Ok(()) => changes += 1,
+            Err(e) => {
+                // Only a change that cannot fit the disks may be refused, without effect.
+                assert!(key == "n" || key == "wall_angle", "{key}={value}: {e}");
+                assert_eq!(sim.state_hash(), before, "refused {key}={value} changed the state");
+                refused += 1;
+            }
+        }
+        let v = sim.validate();
+        assert!(v.is_clean(), "after {key}={value} at t = {}: {v:?}", sim.time());
+        let chunk = 100 + rng.below(501) as u64;
+        let (t0, c0) = (sim.time(), sim.counters().total());
+        let end = sim.run(f64::INFINITY, chunk, &mut grainbox_core::NoSampler);
+        events += sim.counters().total() - c0;
+        let v = sim.validate();
+        assert!(
+            v.is_clean(),
+            "{chunk} events after {key}={value}, from t = {t0}: {v:?} ({end:?})"
+        );
+        if end == grainbox_core::RunEnd::Idle {
+            // All at rest on a fixed floor: a change later sets them flying again.
+            assert_eq!(sim.resting(), sim.len());
+        }
+    }
+    eprintln!(
+        "{changes} changes ({refused} refused) in {events} events, t = {} s",
+        sim.time()
+    );
+    assert!(changes > 1000, "{changes} changes");
+}
+
+/// One collapse guard off at a time (tc = 0 with v_el = 0.1 mm/s, or v_el = 0 with
+/// tc = 1e-5 s) with strongly inelastic grains (α = 0.1–0.3) in a dense driven gas: the
+/// other guard suffices, the run goes on, and every chunk of 1e5 events advances time by
+/// at least one event per disk per tc (per `MIN_HOP` = 1e-5 s when tc = 0).
+#[test]
+fn one_guard_off_with_strongly_inelastic_grains_keeps_time_moving() {
+    for (tc, v_el) in [(0.0, 0.1), (1e-5, 0.0)] {
+        for alpha in [0.1, 0.2, 0.3] {
+            let p = SimParams {
+                n: 1500,
+                lx: 60.0,
+                ly: 120.0,
+                g_eff: Some(2000.0),
+                alpha,
+                tc,
+                v_el,
+                ..SimParams::default()
+            };
+            let mut sim = Simulation::new(p, 2).expect("valid");
+            eprintln!("tc = {tc}, v_el = {v_el}, alpha = {alpha}");
+            run_checked(&mut sim, 300_000, 3);
+        }
+    }
+}

@@ -33,8 +33,24 @@ impl State {
         )
     }
 
+    /// When the disk's bottom first falls to the piston's highest point (0 if it is
+    /// below it now), a little early, s.
+    fn entry(&self) -> f64 {
+        let above = self.y - RADIUS - self.piston.amp;
+        if above <= 0.0 {
+            return 0.0;
+        }
+        let t = if self.g == 0.0 {
+            if self.vy < 0.0 { above / -self.vy } else { NEVER }
+        } else {
+            (self.vy + (self.vy * self.vy + 2.0 * self.g * above).sqrt()) / self.g
+        };
+        t * (1.0 - 1e-9)
+    }
+
     /// The first time in [0, end] at which the gap falls to −`depth` or below, by brute
-    /// force, or ∞.
+    /// force, or ∞: a fine time grid (every sign change and every local minimum of the
+    /// gap bisected), skipping where the gap's slope bound keeps it open.
     fn brute_first(&self, end: f64, depth: f64) -> f64 {
         let p = &self.piston;
         let period = if p.omega > 0.0 {
@@ -50,13 +66,16 @@ impl State {
             .min(end / 200.0)
             .max(end / 2_000_000.0);
         let below = |t: f64| self.gap(t).0 <= -depth;
-        let mut t0 = 0.0;
-        let (mut h0, mut s0) = self.gap(0.0);
-        if h0 <= -depth {
+        if self.gap(0.0).0 <= -depth {
             return 0.0;
         }
+        // Nothing can touch before the disk's bottom falls to the piston's highest point.
+        let mut t0 = self.entry().min(end);
+        let (mut h0, mut s0) = self.gap(t0);
         while t0 < end {
-            let t1 = (t0 + step).min(end);
+            // Far from the piston the gap cannot fall to −depth before (h0 + depth)/speed
+            // (|h′| ≤ speed): skip there, step finely near it.
+            let t1 = (t0 + step.max((h0 + depth) / speed)).min(end);
             let (h1, s1) = self.gap(t1);
             if h1 <= -depth {
                 // Bisect the crossing.
@@ -85,7 +104,6 @@ impl State {
             }
             (t0, h0, s0) = (t1, h1, s1);
         }
-        let _ = h0;
         NEVER
     }
 }
@@ -229,19 +247,20 @@ fn check(count: usize, seed: u64) -> Tally {
     tally
 }
 
-/// 6 000 states of the three kinds (about a second).
+/// 120 000 states (≥ 1e5) of the three kinds, 40 000 each (about a second).
 #[test]
 fn piston_search_matches_brute_force() {
-    let tally = check(6_000, 1);
-    eprintln!("{tally:?}");
-    assert!(tally.roots > 1000 && tally.clear > 1000, "{tally:?}");
-}
-
-/// 120 000 states (≥ 1e5), the long version.
-#[test]
-#[ignore = "long: about a minute"]
-fn piston_search_matches_brute_force_long() {
-    let tally = check(120_000, 2);
+    let tally = check(120_000, 1);
     eprintln!("{tally:?}");
     assert!(tally.roots > 20_000 && tally.clear > 20_000, "{tally:?}");
 }
+
+/// 1 200 000 states from another seed, the long version (ignored: run with `--ignored`).
+#[test]
+#[ignore = "long: about ten seconds"]
+fn piston_search_matches_brute_force_long() {
+    let tally = check(1_200_000, 2);
+    eprintln!("{tally:?}");
+    assert!(tally.roots > 200_000 && tally.clear > 200_000, "{tally:?}");
+}
+

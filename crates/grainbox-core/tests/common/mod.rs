@@ -1,6 +1,7 @@
 //! Helpers shared by the core's integration tests.
 #![allow(dead_code)]
 
+use grainbox_core::effects::MIN_HOP;
 use grainbox_core::{BaseModel, NoSampler, RunEnd, Sampler, SimParams, Simulation};
 
 /// Dense or dilute disks without gravity at packing fraction `nu` in a square box with
@@ -70,20 +71,36 @@ const REBASE_AFTER: f64 = 64.0;
 /// run used its whole event budget (`RunEnd::Events`) and the counters grew by exactly
 /// that many events (plus one system event per shift of the time origin), and simulated
 /// time advanced by at least `per × tc / N` for `per` events of `N` disks: on average no
-/// disk had more than one event per TC contact time `tc`. That is the rate of a disk
+/// disk had more than one event per TC contact time `tc` (with tc = 0: per `MIN_HOP`). That is the rate of a disk
 /// resting on a support, which hops once per `tc` (`Guard::floor_speed`). A gas that flows
 /// stays below it (the hard cases here by 1.9×, 250 disks piled up with tc = 1e-4, to
 /// 7e6×, a cooled elastic lattice); a stalled clock (a pair looping at zero time, disks
-/// hopping at 1 ns: issue 13) exceeds it by orders of magnitude. Prints the smallest
-/// ratio of a chunk's time to that minimum.
+/// hopping at 1 ns: issue 13) exceeds it by orders of magnitude. In an elastic scene
+/// (α = α_w = 1, elastic floor, no friction) each chunk also conserves kinetic plus
+/// potential energy to 1e-9 relative. Prints the smallest ratio of a chunk's time to
+/// that minimum.
 pub fn run_checked(sim: &mut Simulation, events: u64, chunks: u64) {
     let per = events / chunks;
     let mut margin = f64::INFINITY;
+    let elastic = {
+        let p = sim.params();
+        !p.dissipative() && p.base == BaseModel::Elastic && p.friction == 0.0
+    };
     for k in 0..chunks {
         let (t0, c0) = (sim.time(), sim.counters().total());
+        let e0 = sim.kinetic_energy() + sim.potential_energy();
         let end = sim.run(f64::INFINITY, per, &mut NoSampler);
         let v = sim.validate();
         assert!(v.is_clean(), "after chunk {k}: {v:?} at t = {}", sim.time());
+        if elastic {
+            // Everything elastic, nothing driving: energy is conserved to round-off.
+            let e1 = sim.kinetic_energy() + sim.potential_energy();
+            assert!(
+                (e1 - e0).abs() <= 1e-9 * e0.abs().max(1.0),
+                "chunk {k}: energy {e0} -> {e1} (relative {:.2e})",
+                (e1 - e0) / e0
+            );
+        }
         let (dt, counted) = (sim.time() - t0, sim.counters().total() - c0);
         if end == RunEnd::Idle {
             // Every disk at rest on a fixed base: nothing will ever happen again.
@@ -102,11 +119,8 @@ pub fn run_checked(sim: &mut Simulation, events: u64, chunks: u64) {
             "chunk {k}: {counted} events counted for {per} run ({:?})",
             sim.counters()
         );
-        let tc = sim.params().tc;
-        assert!(
-            tc > 0.0,
-            "the time bound needs tc > 0 (guards off: state another)"
-        );
+        // With tc = 0 the shortest hop is the guards' floor, MIN_HOP.
+        let tc = sim.params().tc.max(MIN_HOP);
         let min_dt = per as f64 * tc / sim.len() as f64;
         assert!(
             dt >= min_dt,
