@@ -31,7 +31,13 @@ fn scripted_run(seed: u64) -> u64 {
 
 /// The golden hash of `scripted_run(42)`: equal on every platform (f64 arithmetic is
 /// IEEE, transcendental functions come from `libm`, the random stream from PCG).
-const GOLDEN: u64 = 0x0f1b_c185_30e6_01df;
+///
+/// Changed by issue 13 (was 0x0f1b_c185_30e6_01df): the piston's contact search now runs
+/// only inside the piston's band, from analytic entry times, instead of walking the whole
+/// flight above it; it reaches the same roots by other steps, so contact times differ in
+/// their last bits. With the old search put back the old hash comes out unchanged, and
+/// scenes without a piston keep their hashes.
+const GOLDEN: u64 = 0x59b2_8231_883e_8601;
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
