@@ -271,6 +271,16 @@ impl Measure {
             // Nothing is averaged yet (and old averages are not this system's).
             return;
         }
+        if self
+            .snapshot
+            .as_ref()
+            .is_some_and(|s| s.sim_time == sim.time())
+        {
+            // Nothing new since the last one (a paused simulation): the same maps again
+            // would only add a duplicate point to the intensity history, and how many of
+            // those a paused picture collects would depend on the frame rate.
+            return;
+        }
         let started = Instant::now();
         self.last_refresh = Some(started);
         let fields = self.sampler.fields();

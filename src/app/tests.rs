@@ -273,3 +273,22 @@ fn ab_and_three_panel_layouts_draw() {
     assert_eq!(b.sim.params().alpha_w, 1.0);
     assert_eq!(s.a.sim.params().alpha_w, 0.7);
 }
+
+#[test]
+fn a_paused_picture_does_not_change_with_the_frame_rate() {
+    // A paused session whose maps are up: however many frames pass, and however long
+    // they take, the maps and the intensity history stay as they are (the snapshot of a
+    // paused picture must not depend on the machine's load).
+    let mut session = super::session::Session::new(small_paused());
+    session.a.advance_to(20.0);
+    session.refresh_measurements(true);
+    let before = session.a.measure.history.clone();
+    assert!(!before.is_empty(), "the settled gas has an intensity");
+    let version = session.a.measure.snapshot().map(|s| s.version);
+    for _ in 0..50 {
+        session.refresh_measurements(true);
+        session.refresh_measurements(false);
+    }
+    assert_eq!(session.a.measure.history, before);
+    assert_eq!(session.a.measure.snapshot().map(|s| s.version), version);
+}
