@@ -92,6 +92,8 @@ impl Snapshot {
             "side_flow_left": c.side_flow_left.as_str(),
             "side_flow_right": c.side_flow_right.as_str(),
             "picture_correlation": finite(self.picture.correlation),
+            "picture_from_noise": finite(self.picture.from_noise),
+            "picture_from_halves": finite(self.picture.from_halves),
             "picture_ready": self.picture.readiness.as_str(),
         })
     }
@@ -173,6 +175,11 @@ impl Measure {
         } else {
             Phase::Converged
         }
+    }
+
+    /// The simulation's generation (parameter set) the measurements are of.
+    pub fn generation(&self) -> u64 {
+        self.generation
     }
 
     /// Where the gas is on its way to a steady state.
@@ -258,6 +265,20 @@ impl Measure {
             .last_refresh
             .is_none_or(|t| t.elapsed() >= Duration::from_secs_f64(interval));
         if !(due || force) {
+            return;
+        }
+        if self.phase() == Phase::Settling {
+            // Nothing is averaged yet (and old averages are not this system's).
+            return;
+        }
+        if self
+            .snapshot
+            .as_ref()
+            .is_some_and(|s| s.sim_time == sim.time())
+        {
+            // Nothing new since the last one (a paused simulation): the same maps again
+            // would only add a duplicate point to the intensity history, and how many of
+            // those a paused picture collects would depend on the frame rate.
             return;
         }
         let started = Instant::now();

@@ -274,170 +274,21 @@ fn ab_and_three_panel_layouts_draw() {
     assert_eq!(s.a.sim.params().alpha_w, 0.7);
 }
 
-/// Frame CPU time of the whole app (stepping within the budget, meshes, UI layout and
-/// tessellation; no GPU) at N = 4000, paced at 60 fps. A measurement, not a check:
-///
-///   cargo test --release --lib frame_cpu_time -- --ignored --nocapture
 #[test]
-#[ignore = "timing: run in release with --ignored --nocapture"]
-fn frame_cpu_time_at_n4000() {
-    use web_time::{Duration, Instant};
-    for (query, label) in [
-        (
-            "n=4000&overlays=disks,cells",
-            "experiment box 175×600, N=4000, ×1 real time",
-        ),
-        (
-            "scene=width-1440&overlays=disks,cells,density,temperature",
-            "width-1440 (N=4000), all overlays, ×1 real time",
-        ),
-        (
-            "scene=width-1440&speed=max",
-            "width-1440 (N=4000), as fast as possible",
-        ),
-        (
-            "scene=width-1440&layout=three&ab=alpha_w:1",
-            "width-1440 (N=4000), A/B in three panels, ×1 real time",
-        ),
-        (
-            "scene=width-1440&paused=1&overlays=disks,cells,density,temperature",
-            "width-1440, paused (UI only)",
-        ),
-    ] {
-        let mut h = harness(query, Settings::default());
-        h.run_steps(5);
-        let (mut frames, mut tess, mut step_ms) = (Vec::new(), Vec::new(), Vec::new());
-        for i in 0..240 {
-            let t0 = Instant::now();
-            h.step();
-            let ui = t0.elapsed();
-            let shapes = h.output().shapes.clone();
-            let t1 = Instant::now();
-            let prims = h.ctx.tessellate(shapes, 1.0);
-            let te = t1.elapsed();
-            assert!(!prims.is_empty());
-            if i >= 40 {
-                frames.push((ui + te).as_secs_f64() * 1e3);
-                tess.push(te.as_secs_f64() * 1e3);
-                step_ms.push(h.state().session().rates.step_ms);
-            }
-            let spent = t0.elapsed();
-            if let Some(rest) = Duration::from_secs_f64(1.0 / 60.0).checked_sub(spent) {
-                std::thread::sleep(rest);
-            }
-        }
-        let stats = |v: &mut Vec<f64>| {
-            v.sort_by(f64::total_cmp);
-            let mean = v.iter().sum::<f64>() / v.len() as f64;
-            (mean, v[v.len() / 2], v[v.len() * 95 / 100])
-        };
-        let (fm, f50, f95) = stats(&mut frames);
-        let (tm, _, _) = stats(&mut tess);
-        let (sm, _, _) = stats(&mut step_ms);
-        let app = h.state();
-        let s = app.session();
-        println!(
-            "{label}: frame CPU mean {fm:.2} ms (median {f50:.2}, p95 {f95:.2}); of which \
-             stepping {sm:.2} ms, tessellation {tm:.2} ms; {:.2} M events/s, {:.3} sim s per \
-             wall s, sim t = {:.2} s",
-            s.rates.events_per_s / 1e6,
-            s.rates.sim_per_wall,
-            s.a.sim.time()
-        );
+fn a_paused_picture_does_not_change_with_the_frame_rate() {
+    // A paused session whose maps are up: however many frames pass, and however long
+    // they take, the maps and the intensity history stay as they are (the snapshot of a
+    // paused picture must not depend on the machine's load).
+    let mut session = super::session::Session::new(small_paused());
+    session.a.advance_to(20.0);
+    session.refresh_measurements(true);
+    let before = session.a.measure.history.clone();
+    assert!(!before.is_empty(), "the settled gas has an intensity");
+    let version = session.a.measure.snapshot().map(|s| s.version);
+    for _ in 0..50 {
+        session.refresh_measurements(true);
+        session.refresh_measurements(false);
     }
-}
-
-/// Where a frame's time goes at N = 4000 (width-1440 scene), piece by piece. A
-/// measurement, not a check:
-///
-///   cargo test --release --lib cost_breakdown -- --ignored --nocapture
-#[test]
-#[ignore = "timing: run in release with --ignored --nocapture"]
-fn cost_breakdown_at_n4000() {
-    use super::world::World;
-    use web_time::Instant;
-    let settings = super::state::FieldSettings::default();
-    let p = grainbox_core::scenes::find("width-1440")
-        .expect("scene")
-        .params;
-    let mut w = World::new(p, 1, &settings).expect("runs");
-    let t0 = Instant::now();
-    w.advance_to(3.0);
-    let run = t0.elapsed().as_secs_f64();
-    let events = w.sim.counters().total();
-    println!(
-        "3 s simulated in {run:.2} s wall: {:.2} M events/s",
-        events as f64 / run / 1e6
-    );
-    let time = |label: &str, reps: u32, f: &mut dyn FnMut()| {
-        let t = Instant::now();
-        for _ in 0..reps {
-            f();
-        }
-        println!(
-            "{label}: {:.3} ms",
-            1e3 * t.elapsed().as_secs_f64() / f64::from(reps)
-        );
-    };
-    let mut fields = None;
-    time("sampler.fields()", 5, &mut || {
-        fields = Some(w.measure.sampler_mut().fields())
-    });
-    let fields = fields.expect("computed");
-    time("analysis::convection()", 5, &mut || {
-        grainbox_measure::analysis::convection(&fields, w.sim.geometry());
-    });
-    w.measure.refresh(&w.sim, &settings, true);
-    let snap = w.measure.snapshot().expect("snapshot");
-    let rect = egui::Rect::from_min_size(egui::pos2(0.0, 0.0), egui::vec2(1100.0, 500.0));
-    let t = super::transform::BoxTransform::fit(rect, w.sim.geometry());
-    time("disk mesh", 20, &mut || {
-        super::disks::disk_mesh(&w.sim, &t, false);
-    });
-    time("map image (both)", 20, &mut || {
-        map_image(&snap.fields, MapKind::Density);
-        map_image(&snap.fields, MapKind::Temperature);
-    });
-    let mut contours = Vec::new();
-    time("ψ contours (once per snapshot)", 5, &mut || {
-        contours = super::flow::psi_contours(snap);
-    });
-    let ctx = egui::Context::default();
-    time("flow overlay (arrows, contour quads)", 20, &mut || {
-        let painter = egui::Painter::new(ctx.clone(), egui::LayerId::background(), rect);
-        super::flow::draw_flow(&painter, snap, &contours, &t);
-    });
-    println!("grid {} × {}", snap.fields.nx, snap.fields.ny);
-}
-
-/// Renders the app (wgpu, software GPU) to `$GRAINBOX_PREVIEW` (default
-/// target/app-preview.png) after a few simulated seconds, for a look by eye:
-///
-///   cargo test --lib render_preview -- --ignored
-#[test]
-#[ignore = "needs a (software) GPU; writes a PNG to look at"]
-fn render_preview() {
-    let query = std::env::var("GRAINBOX_PREVIEW_QUERY")
-        .unwrap_or_else(|_| "overlays=disks,cells,density,temperature&paused=1".to_owned());
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1400.0, 900.0))
-        .wgpu()
-        .build_eframe(move |_cc| GrainboxApp::from_query(&query, Settings::default()));
-    {
-        let app = h.state();
-        let mut s = app.session();
-        let t = s.a.sim.time() + 4.0;
-        s.a.advance_to(t);
-        if let Some(b) = &mut s.b {
-            b.advance_to(t);
-        }
-        s.refresh_measurements(true);
-    }
-    h.run_steps(4);
-    let image = h.render().expect("renders");
-    let path = std::env::var("GRAINBOX_PREVIEW").unwrap_or_else(|_| {
-        concat!(env!("CARGO_MANIFEST_DIR"), "/target/app-preview.png").to_owned()
-    });
-    image.save(&path).expect("saves");
-    println!("wrote {path}");
+    assert_eq!(session.a.measure.history, before);
+    assert_eq!(session.a.measure.snapshot().map(|s| s.version), version);
 }

@@ -14,86 +14,43 @@ use clap::Args;
 use rayon::prelude::*;
 use serde_json::json;
 
-use super::fields_out::{
-    CHAR_H, CHAR_W, convection_json, fields_json, fmt_num, line, text, write_pngs,
-};
-use super::plot::{COLOURS, legend_entry, marker};
-use super::run::split_grid;
-use super::{CliError, apply_sets};
-use grainbox_core::{SimParams, Simulation};
+use super::CliError;
+use super::args::{self, FieldFlags, Setting, apply};
+use super::fields_out::{convection_json, fields_json};
+use super::maps_png::write_pngs;
+use super::plot::{Chart, Series, linear};
+use crate::app::maps::format_value;
+use grainbox_core::{Scene, SimParams, Simulation};
 use grainbox_measure::analysis::{Convection, convection};
-use grainbox_measure::fields::{DEFAULT_CELL, DEFAULT_DT, FieldConfig, FieldSampler, Fields};
+use grainbox_measure::fields::{FieldConfig, FieldSampler, Fields};
 
 /// Flags of `grainbox sweep`.
 #[derive(Args, Debug)]
 pub struct SweepArgs {
     /// Sweep scene whose members to run (see `grainbox scenes`).
-    #[arg(long, default_value = "v0-scan")]
-    pub scene: String,
-    /// Override a parameter of every member, `key=value` (repeatable); `grid=W` sets
-    /// the field cell size, mm.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub sets: Vec<String>,
+    #[arg(long, default_value = "v0-scan", value_parser = args::sweep_scene)]
+    pub scene: Scene,
+    /// Override a parameter of every member, `key=value` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = args::setting)]
+    pub sets: Vec<Setting>,
     /// Base seed; member k uses seed + k.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Simulated time to measure each member for, s (after the warm-up).
-    #[arg(long, default_value_t = 200.0)]
+    #[arg(long, default_value_t = 200.0, value_parser = args::positive)]
     pub time: f64,
     /// Simulated warm-up time of each member, s.
-    #[arg(long, default_value_t = 50.0)]
+    #[arg(long, default_value_t = 50.0, value_parser = args::non_negative)]
     pub warmup: f64,
-    /// Interval of the field snapshots, simulated s.
-    #[arg(long, default_value_t = DEFAULT_DT)]
-    pub fields_dt: f64,
+    /// The fields' cells and sampling interval.
+    #[command(flatten)]
+    pub fields: FieldFlags,
     /// Worker threads (default: one per core).
-    #[arg(long)]
+    #[arg(long, value_parser = args::at_least_one)]
     pub jobs: Option<usize>,
     /// Output directory (created if missing).
     #[arg(long)]
     pub out: PathBuf,
-}
-
-/// Member `which` (a label, or a 0-based index) of scene `scene`: (index, label, params).
-pub fn member(scene: &str, which: &str) -> Result<(usize, String, SimParams), CliError> {
-    let s = grainbox_core::scenes::find(scene).ok_or_else(|| {
-        CliError::BadInput(format!(
-            "--scene {scene}: unknown scene; known scenes: {}",
-            grainbox_core::scenes::names()
-        ))
-    })?;
-    if s.members.is_empty() {
-        return Err(CliError::BadInput(format!(
-            "--member {which}: scene {scene} has no members (sweep scenes: {})",
-            sweep_scenes()
-        )));
-    }
-    let found = match which.trim().parse::<usize>() {
-        Ok(k) => s.members.get(k).map(|m| (k, m)),
-        Err(_) => s
-            .members
-            .iter()
-            .enumerate()
-            .find(|(_, m)| m.0 == which.trim()),
-    };
-    let labels: Vec<&str> = s.members.iter().map(|m| m.0.as_str()).collect();
-    let (k, (label, p)) = found.ok_or_else(|| {
-        CliError::BadInput(format!(
-            "--member {which}: no such member of {scene}; use 0..{} or one of {}",
-            s.members.len() - 1,
-            labels.join(", ")
-        ))
-    })?;
-    Ok((k, label.clone(), *p))
-}
-
-fn sweep_scenes() -> String {
-    grainbox_core::scenes::all()
-        .iter()
-        .filter(|s| !s.members.is_empty())
-        .map(|s| s.name)
-        .collect::<Vec<_>>()
-        .join(", ")
 }
 
 /// The outcome of one member.
@@ -114,8 +71,7 @@ fn measure(
     seed: u64,
     warmup: f64,
     time: f64,
-    cell: f64,
-    dt: f64,
+    config: FieldConfig,
 ) -> Result<(Fields, Convection, f64, u64), CliError> {
     let mut sim = Simulation::new(params, seed).map_err(|e| CliError::BadInput(e.to_string()))?;
     let clock = Instant::now();
@@ -123,14 +79,7 @@ fn measure(
         let end = sim.advance(warmup);
         super::check_run(&sim, end)?;
     }
-    let mut sampler = FieldSampler::new(
-        &sim,
-        FieldConfig {
-            cell,
-            dt,
-            ..FieldConfig::default()
-        },
-    );
+    let mut sampler = FieldSampler::new(&sim, config);
     let t0 = sim.time();
     let end = sim.run(t0 + time, u64::MAX, &mut sampler);
     super::check_run(&sim, end)?;
@@ -144,48 +93,11 @@ fn measure(
     ))
 }
 
-fn check_positive(flag: &str, v: f64, allow_zero: bool) -> Result<(), CliError> {
-    if v.is_finite() && (v > 0.0 || (allow_zero && v == 0.0)) {
-        Ok(())
-    } else {
-        Err(CliError::BadInput(format!(
-            "{flag} {v}: must be a {} number",
-            if allow_zero {
-                "non-negative"
-            } else {
-                "positive"
-            }
-        )))
-    }
-}
-
 /// Runs `grainbox sweep`.
 pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
-    check_positive("--time", args.time, false)?;
-    check_positive("--warmup", args.warmup, true)?;
-    check_positive("--fields-dt", args.fields_dt, false)?;
-    let (grid, sets) = split_grid(&args.sets)?;
-    let cell = grid.unwrap_or(DEFAULT_CELL);
-    let scene = grainbox_core::scenes::find(&args.scene).ok_or_else(|| {
-        CliError::BadInput(format!(
-            "--scene {}: unknown scene; known scenes: {}",
-            args.scene,
-            grainbox_core::scenes::names()
-        ))
-    })?;
-    if scene.members.is_empty() {
-        return Err(CliError::BadInput(format!(
-            "--scene {}: not a sweep (no members); sweep scenes: {}",
-            args.scene,
-            sweep_scenes()
-        )));
-    }
     let mut jobs = Vec::new();
-    for (k, (label, p)) in scene.members.iter().enumerate() {
-        jobs.push((k, label.clone(), apply_sets(*p, &sets)?));
-    }
-    if args.jobs == Some(0) {
-        return Err(CliError::BadInput("--jobs 0: must be at least 1".into()));
+    for (k, (label, p)) in args.scene.members.iter().enumerate() {
+        jobs.push((k, label.clone(), apply(*p, &args.sets)?));
     }
     std::fs::create_dir_all(&args.out)
         .map_err(|e| CliError::Io(format!("cannot create {}: {e}", args.out.display())))?;
@@ -200,7 +112,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
             .map(|(index, label, params)| {
                 let seed = args.seed.wrapping_add(index as u64);
                 let (fields, conv, wall, events) =
-                    measure(params, seed, args.warmup, args.time, cell, args.fields_dt)?;
+                    measure(params, seed, args.warmup, args.time, args.fields.config())?;
                 let row = Row {
                     index,
                     label,
@@ -211,14 +123,14 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
                     fields,
                     conv,
                 };
-                write_member(&args.out, &args.scene, &row)?;
+                write_member(&args.out, args.scene.name, &row)?;
                 eprintln!(
                     "grainbox sweep: {} done in {:.0} s wall (cells {}, width {} mm, intensity {} mm/s)",
                     row.label,
                     row.wall,
                     row.conv.cells,
-                    fmt_num(row.conv.cell_width),
-                    fmt_num(row.conv.intensity)
+                    format_value(row.conv.cell_width),
+                    format_value(row.conv.intensity)
                 );
                 Ok(row)
             })
@@ -311,119 +223,38 @@ fn write_csv(path: &Path, rows: &[Row]) -> Result<(), CliError> {
     Ok(())
 }
 
-/// A round tick step (1, 2 or 5 × 10^k) giving 3 to 6 ticks up to `max`.
-fn nice_step(max: f64) -> f64 {
-    if !(max.is_finite() && max > 0.0) {
-        return 1.0;
-    }
-    let raw = max / 5.0;
-    let p = 10f64.powf(raw.log10().floor());
-    let m = raw / p;
-    let nice = if m <= 1.0 {
-        1.0
-    } else if m <= 2.0 {
-        2.0
-    } else if m <= 5.0 {
-        5.0
-    } else {
-        10.0
-    };
-    nice * p
-}
-
 /// width_vs_v0sq.png: roll width (mm, ± jackknife error) against v0² (mm²/s²), one line
 /// per g_eff. Members without a significant roll are left out.
 fn plot_widths(path: &Path, rows: &[Row]) -> Result<(), CliError> {
-    let (w, h) = (760u32, 520u32);
-    let (l, r, t, b) = (80.0, 150.0, 40.0, 60.0);
-    let mut img = image::RgbImage::from_pixel(w, h, image::Rgb([20, 20, 24]));
-    let fg = [230, 230, 230];
     let mut gs: Vec<f64> = rows.iter().map(|r| r.params.gravity()).collect();
     gs.sort_by(f64::total_cmp);
     gs.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * b.abs().max(1.0));
-    let pts: Vec<(f64, f64, f64, f64)> = rows
+    let series: Vec<Series> = gs
         .iter()
-        .filter(|r| r.conv.cell_width.is_finite())
-        .map(|r| {
-            (
-                r.params.gravity(),
-                r.params.v0_sq(),
-                r.conv.cell_width,
-                if r.conv.cell_width_err.is_finite() {
-                    r.conv.cell_width_err
-                } else {
-                    0.0
-                },
-            )
+        .map(|&g| {
+            let of_g: Vec<&Row> = rows
+                .iter()
+                .filter(|r| (r.params.gravity() - g).abs() < 1e-9 * g.abs().max(1.0))
+                .filter(|r| r.conv.cell_width.is_finite())
+                .collect();
+            Series {
+                label: format!("g_eff = {} mm/s²", format_value(g)),
+                points: of_g
+                    .iter()
+                    .map(|r| (r.params.v0_sq(), r.conv.cell_width))
+                    .collect(),
+                errors: of_g.iter().map(|r| r.conv.cell_width_err).collect(),
+            }
         })
         .collect();
-    let xraw = rows.iter().map(|r| r.params.v0_sq()).fold(0.0, f64::max) * 1.02;
-    let yraw = pts.iter().map(|p| p.2 + p.3).fold(0.0, f64::max).max(1.0) * 1.02;
-    let (xstep, ystep) = (nice_step(xraw), nice_step(yraw));
-    let (xticks, yticks) = ((xraw / xstep).ceil(), (yraw / ystep).ceil());
-    let (xmax, ymax) = (xticks * xstep, yticks * ystep);
-    let (pw, ph) = (w as f64 - l - r, h as f64 - t - b);
-    let to = |x: f64, y: f64| (l + x / xmax * pw, t + ph - y / ymax * ph);
-    text(
-        &mut img,
-        l as i64,
-        12,
-        "ROLL WIDTH (MM) VS V0^2 (MM2/S2)",
-        fg,
-    );
-    // Axes and ticks.
-    line(&mut img, l, t, l, t + ph, fg);
-    line(&mut img, l, t + ph, l + pw, t + ph, fg);
-    for k in 0..=xticks as usize {
-        let xv = xstep * k as f64;
-        let (px, py) = to(xv, 0.0);
-        line(&mut img, px, py, px, py + 5.0, fg);
-        let s = fmt_num(xv);
-        text(
-            &mut img,
-            px as i64 - (s.len() as u32 * CHAR_W / 2) as i64,
-            (py + 8.0) as i64,
-            &s,
-            fg,
-        );
-    }
-    for k in 0..=yticks as usize {
-        let yv = ystep * k as f64;
-        let (px, py) = to(0.0, yv);
-        line(&mut img, px - 5.0, py, px, py, fg);
-        let s = fmt_num(yv);
-        text(
-            &mut img,
-            (px - 8.0) as i64 - (s.len() as u32 * CHAR_W) as i64,
-            py as i64 - CHAR_H as i64 / 2,
-            &s,
-            fg,
-        );
-    }
-    for (k, &g) in gs.iter().enumerate() {
-        let col = COLOURS[k % COLOURS.len()];
-        let mut series: Vec<&(f64, f64, f64, f64)> = pts
-            .iter()
-            .filter(|p| (p.0 - g).abs() < 1e-9 * g.abs().max(1.0))
-            .collect();
-        series.sort_by(|a, b| a.1.total_cmp(&b.1));
-        for pair in series.windows(2) {
-            let (a, b) = (to(pair[0].1, pair[0].2), to(pair[1].1, pair[1].2));
-            line(&mut img, a.0, a.1, b.0, b.1, col);
-        }
-        for p in &series {
-            let (px, py) = to(p.1, p.2);
-            let (_, lo) = to(p.1, p.2 - p.3);
-            let (_, hi) = to(p.1, p.2 + p.3);
-            line(&mut img, px, lo, px, hi, col);
-            line(&mut img, px - 3.0, lo, px + 3.0, lo, col);
-            line(&mut img, px - 3.0, hi, px + 3.0, hi, col);
-            marker(&mut img, px, py, col);
-        }
-        let ly = t as i64 + 10 + k as i64 * (CHAR_H as i64 + 8);
-        let label = format!("G={}", fmt_num(g));
-        legend_entry(&mut img, (l + pw + 20.0) as i64, ly, &label, col);
-    }
-    img.save(path)
-        .map_err(|e| CliError::Io(format!("cannot write {}: {e}", path.display())))
+    linear(
+        path,
+        &Chart {
+            title: "Roll width against the driving strength",
+            x_label: "v0² (mm²/s²)",
+            y_label: "roll width (mm), ± standard error",
+            series: &series,
+            empty: "no member has a significant roll: nothing to plot",
+        },
+    )
 }

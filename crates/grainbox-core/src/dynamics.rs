@@ -295,7 +295,10 @@ mod tests {
         // Starting above the band: one interval from the fall through hi.
         let [a, b] = band_intervals(5.0, 0.0, 10.0, -1.0, 1.0);
         let a = a.expect("one");
-        assert!((a.0 - (0.8f64).sqrt()).abs() < 1e-15 && b.is_none(), "{a:?}");
+        assert!(
+            (a.0 - (0.8f64).sqrt()).abs() < 1e-15 && b.is_none(),
+            "{a:?}"
+        );
         // Lines: rising out of the band, and at rest inside it forever.
         assert_eq!(
             band_intervals(0.5, 1.0, 0.0, -1.0, 1.0),

@@ -8,8 +8,8 @@
 use crate::cells::NONE;
 use crate::disk::{CellSide, Disk, EventKind, NextEvent};
 use crate::dynamics::{Found, NEVER, fly, pair_contact_time, plane_contact_time};
-use crate::effects::Slot;
 use crate::effects::RestingPair;
+use crate::effects::Slot;
 use crate::simulation::Simulation;
 
 impl Simulation {
@@ -168,7 +168,13 @@ impl Simulation {
     /// Lowers `e` to disk `d`'s (in flight) earliest contact with the disks at rest of
     /// the columns and rows given. The search stops at the earliest contact so far, not
     /// at the cell crossing: a crossing scans only the cells it brings into reach.
-    fn resting_pairs(&self, d: &Disk, cols: (usize, usize), rows: (usize, usize), e: &mut NextEvent) {
+    fn resting_pairs(
+        &self,
+        d: &Disk,
+        cols: (usize, usize),
+        rows: (usize, usize),
+        e: &mut NextEvent,
+    ) {
         let now = self.now;
         for row in rows.0..=rows.1 {
             for col in cols.0..=cols.1 {

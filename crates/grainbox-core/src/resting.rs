@@ -55,6 +55,13 @@ const MAX_GROUP: usize = 32;
 /// Most constraints of one plastic multi-contact ([`project_feasible`]).
 const MAX_PROJECTED: usize = 10;
 
+/// A support a disk touches: (its unit normal, pointing to the disk; its velocity, mm/s).
+type SupportRow = ((f64, f64), (f64, f64));
+
+/// The supports a disk touches ([`Simulation::supports`]): the first `.1` entries of the
+/// array, and whether one forbids rest.
+type Supports = ([SupportRow; MAX_SUPPORTS], usize, bool);
+
 /// How a contact ended for the disk in flight ([`Simulation::land`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Landing {
@@ -87,7 +94,7 @@ fn holds_up(normals: &[(f64, f64)]) -> bool {
 
 /// The velocity nearest to `v` that approaches none of `supports` ((unit normal towards
 /// the disk, support velocity) each), `None` when there is none.
-fn nearest_feasible(supports: &[((f64, f64), (f64, f64))], v: (f64, f64)) -> Option<(f64, f64)> {
+fn nearest_feasible(supports: &[SupportRow], v: (f64, f64)) -> Option<(f64, f64)> {
     let mut rows = [([0.0; 2], 0.0); MAX_SUPPORTS];
     for (k, &((nx, ny), (sx, sy))) in supports.iter().enumerate() {
         rows[k] = ([nx, ny], nx * sx + ny * sy);
@@ -105,8 +112,8 @@ pub(crate) fn project_feasible<const D: usize>(
     rows: &[([f64; D], f64)],
 ) -> Option<[f64; D]> {
     let rows = &rows[..rows.len().min(MAX_PROJECTED)];
-    let scale = 1.0 + v.iter().map(|x| x.abs()).sum::<f64>()
-        + rows.iter().map(|r| r.1.abs()).sum::<f64>();
+    let scale =
+        1.0 + v.iter().map(|x| x.abs()).sum::<f64>() + rows.iter().map(|r| r.1.abs()).sum::<f64>();
     let feasible = |w: &[f64; D]| {
         rows.iter().all(|(a, b)| {
             let dot: f64 = (0..D).map(|k| a[k] * w[k]).sum();
@@ -190,7 +197,9 @@ impl Simulation {
     pub(super) fn rest_touch(&self, speed: f64) -> f64 {
         let g = self.effects.gravity;
         let v = self.effects.guard.rest_speed(g);
-        (2.0 * v * v / g).max(speed * self.effects.guard.tc).clamp(1e-9, 1e-3)
+        (2.0 * v * v / g)
+            .max(speed * self.effects.guard.tc)
+            .clamp(1e-9, 1e-3)
     }
 
     /// The speed (mm/s) below which a disk in a lasting contact cannot climb out of the cup
@@ -291,7 +300,8 @@ impl Simulation {
                         if group.iter().any(|m| m.0 == ju) || group.len() >= MAX_GROUP {
                             continue;
                         }
-                        let (ox, oy, vx, vy) = crate::dynamics::fly(o.x, o.y, o.vx, o.vy, g, now - o.t);
+                        let (ox, oy, vx, vy) =
+                            crate::dynamics::fly(o.x, o.y, o.vx, o.vy, g, now - o.t);
                         let speed = (vx * vx + (vy - vp) * (vy - vp)).sqrt();
                         let lasting = now - o.last < tc;
                         let slow = vx.abs() <= rest && (vy - vp).abs() <= rest;
@@ -359,17 +369,12 @@ impl Simulation {
     /// The fixed supports disk `i` (in flight, at the current time) touches within `touch`
     /// mm: (their unit normals, pointing to the disk; their velocities), how many, and
     /// whether one forbids rest.
-    pub(super) fn supports(&self, i: usize, touch: f64) -> ([((f64, f64), (f64, f64)); MAX_SUPPORTS], usize, bool) {
+    pub(super) fn supports(&self, i: usize, touch: f64) -> Supports {
         self.supports_at(&self.disks[i], None, touch)
     }
 
     /// The same for a disk `d` centred where it is now, leaving out disk `skip`.
-    fn supports_at(
-        &self,
-        d: &crate::disk::Disk,
-        skip: Option<usize>,
-        touch: f64,
-    ) -> ([((f64, f64), (f64, f64)); MAX_SUPPORTS], usize, bool) {
+    fn supports_at(&self, d: &crate::disk::Disk, skip: Option<usize>, touch: f64) -> Supports {
         let (g, now) = (self.effects.gravity, self.now);
         let moving = self.effects.base().is_some_and(|b| b.piston().is_some());
         let (hp, vp) = self.base_motion();
@@ -379,7 +384,11 @@ impl Simulation {
         for local in self.effects.locals.iter() {
             match local.rest_contact(d.x, d.y, g, now, touch, moving) {
                 RestContact::Holds(normal) if n < MAX_SUPPORTS => {
-                    let v = if local.kind() == LocalKind::Base { (0.0, vp) } else { (0.0, 0.0) };
+                    let v = if local.kind() == LocalKind::Base {
+                        (0.0, vp)
+                    } else {
+                        (0.0, 0.0)
+                    };
                     out[n] = (normal, v);
                     n += 1;
                 }
@@ -626,11 +635,11 @@ impl Simulation {
             return;
         }
         let since = self.now - df.last.max(dr.last);
-        let alpha = self
-            .effects
-            .disk_disk
-            .restitution
-            .coefficient(&self.effects.guard, impact, since);
+        let alpha =
+            self.effects
+                .disk_disk
+                .restitution
+                .coefficient(&self.effects.guard, impact, since);
         // The flying disk's normal velocity becomes α·impact, and at least enough for the
         // search's own test to see the pair open.
         let mut out = alpha * impact;
@@ -680,7 +689,10 @@ mod tests {
         assert!(holds_up(&[(-s, c), (s, c)]), "a cup of two disks");
         assert!(!holds_up(&[(-s, c)]), "one disk below and to the side");
         assert!(!holds_up(&[(-s, c), (-0.1, 0.99)]), "two on the same side");
-        assert!(holds_up(&[(1.0, 0.0), (-s, c)]), "a vertical wall and a disk");
+        assert!(
+            holds_up(&[(1.0, 0.0), (-s, c)]),
+            "a vertical wall and a disk"
+        );
         assert!(!holds_up(&[(1.0, 0.0), (-1.0, 0.0)]), "two vertical walls");
     }
 }

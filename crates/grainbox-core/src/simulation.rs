@@ -403,7 +403,11 @@ impl Simulation {
                     (None, "system")
                 } else {
                     self.advance_clock(t);
-                    let kind = if watch.naming() { self.event_name(i) } else { "" };
+                    let kind = if watch.naming() {
+                        self.event_name(i)
+                    } else {
+                        ""
+                    };
                     self.run_event(i);
                     (Some(i as u32), kind)
                 }

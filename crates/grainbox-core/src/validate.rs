@@ -82,7 +82,10 @@ impl Simulation {
                 let mut j = head;
                 while j != NONE {
                     let d = &self.disks[j as usize];
-                    if d.cell as usize != cell || seen[j as usize] || self.resting[j as usize] != resting {
+                    if d.cell as usize != cell
+                        || seen[j as usize]
+                        || self.resting[j as usize] != resting
+                    {
                         v.queue_errors += 1;
                         break;
                     }

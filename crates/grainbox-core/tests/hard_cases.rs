@@ -330,12 +330,20 @@ fn live_changes_under_stress() {
             Err(e) => {
                 // Only a change that cannot fit the disks may be refused, without effect.
                 assert!(key == "n" || key == "wall_angle", "{key}={value}: {e}");
-                assert_eq!(sim.state_hash(), before, "refused {key}={value} changed the state");
+                assert_eq!(
+                    sim.state_hash(),
+                    before,
+                    "refused {key}={value} changed the state"
+                );
                 refused += 1;
             }
         }
         let v = sim.validate();
-        assert!(v.is_clean(), "after {key}={value} at t = {}: {v:?}", sim.time());
+        assert!(
+            v.is_clean(),
+            "after {key}={value} at t = {}: {v:?}",
+            sim.time()
+        );
         let chunk = 100 + rng.below(501) as u64;
         let (t0, c0) = (sim.time(), sim.counters().total());
         let end = sim.run(f64::INFINITY, chunk, &mut grainbox_core::NoSampler);

@@ -41,7 +41,12 @@ fn empty_box(lx: f64, ly: f64) -> SimParams {
 fn touching_pair_moving_sideways_collides_at_most_once() {
     let disks = [
         (10.592630355832616, 10.568692179004088, 0.0, 0.0),
-        (9.770957957372385, 11.138652238664948, -22.134973800419463, -31.910476364373995),
+        (
+            9.770957957372385,
+            11.138652238664948,
+            -22.134973800419463,
+            -31.910476364373995,
+        ),
     ];
     let mut sim = Simulation::from_disks(empty_box(40.0, 40.0), 1, &disks).expect("valid");
     let end = sim.run(0.1, 100_000, &mut NoSampler);

@@ -41,7 +41,11 @@ impl State {
             return 0.0;
         }
         let t = if self.g == 0.0 {
-            if self.vy < 0.0 { above / -self.vy } else { NEVER }
+            if self.vy < 0.0 {
+                above / -self.vy
+            } else {
+                NEVER
+            }
         } else {
             (self.vy + (self.vy * self.vy + 2.0 * self.g * above).sqrt()) / self.g
         };
@@ -263,4 +267,3 @@ fn piston_search_matches_brute_force_long() {
     eprintln!("{tally:?}");
     assert!(tally.roots > 200_000 && tally.clear > 200_000, "{tally:?}");
 }
-

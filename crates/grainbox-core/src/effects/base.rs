@@ -139,7 +139,10 @@ impl LocalEffect for Base {
         } = touch;
         match self {
             Self::Thermal { temperature } => Some(Bounce {
-                v: (vx, rng.wall_flux_speed(*temperature).max(guard.floor_speed(g))),
+                v: (
+                    vx,
+                    rng.wall_flux_speed(*temperature).max(guard.floor_speed(g)),
+                ),
                 support: None,
             }),
             Self::Elastic => Some(Bounce {
@@ -158,7 +161,11 @@ impl LocalEffect for Base {
                 // Not touching (a time to look again), or moving away (the search's own
                 // test): nothing happens.
                 let curvature = g + piston.max_acceleration();
-                if !closes((gap - PISTON_TOLERANCE, rel, -push), curvature, PISTON_TOLERANCE) {
+                if !closes(
+                    (gap - PISTON_TOLERANCE, rel, -push),
+                    curvature,
+                    PISTON_TOLERANCE,
+                ) {
                     return None;
                 }
                 let out = if rel < 0.0 {

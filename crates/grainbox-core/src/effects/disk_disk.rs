@@ -62,8 +62,8 @@ impl DiskDisk {
         let mut k = 0.5 * (1.0 + alpha) * vn;
         // The last bit of the largest velocity component: a kick that falls short by
         // round-off grows by at least this much each time.
-        let mut bit = (a.vx.abs() + a.vy.abs() + b.vx.abs() + b.vy.abs()) * f64::EPSILON
-            + f64::MIN_POSITIVE;
+        let mut bit =
+            (a.vx.abs() + a.vy.abs() + b.vx.abs() + b.vy.abs()) * f64::EPSILON + f64::MIN_POSITIVE;
         loop {
             let out = [
                 (a.vx + k * nx, a.vy + k * ny),
@@ -172,9 +172,9 @@ impl RestingPair<'_> {
     /// The unit normal from the resting disk to the flying one now, and the flying disk's
     /// normal velocity relative to the resting one (< 0: approaching).
     pub fn normal(&self) -> ((f64, f64), f64) {
-        let (hp, vp) = self.piston.map_or((0.0, 0.0), |p| {
-            (p.height(self.now), p.velocity(self.now))
-        });
+        let (hp, vp) = self
+            .piston
+            .map_or((0.0, 0.0), |p| (p.height(self.now), p.velocity(self.now)));
         let ry = self.ry - hp;
         let inv = 1.0 / (self.rx * self.rx + ry * ry).sqrt();
         let n = (self.rx * inv, ry * inv);

@@ -90,7 +90,13 @@ impl Piston {
             if start > cap {
                 break;
             }
-            match first_root_bounded(gap, curvature, (start, end.min(cap)), PISTON_TOLERANCE, &mut budget) {
+            match first_root_bounded(
+                gap,
+                curvature,
+                (start, end.min(cap)),
+                PISTON_TOLERANCE,
+                &mut budget,
+            ) {
                 Found::Clear => continue,
                 found => return found,
             }
@@ -125,7 +131,7 @@ impl Piston {
     /// `h` (mm) moving up (`rising`) or down; [`NEVER`] when it does not move or does not
     /// pass `h` (|h| at least the amplitude, to round-off: turning there is no pass).
     pub fn next_pass(&self, h: f64, rising: bool, now: f64) -> f64 {
-        if self.omega == 0.0 || !(h.abs() < self.amp * (1.0 - 1e-12)) {
+        if self.omega == 0.0 || h.is_nan() || h.abs() >= self.amp * (1.0 - 1e-12) {
             return NEVER;
         }
         let tau = 2.0 * std::f64::consts::PI;
