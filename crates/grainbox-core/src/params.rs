@@ -129,11 +129,12 @@ impl ParamError {
     }
 }
 
-/// Below this disk-disk restitution the collapse guards may not both be off: the more
-/// inelastic the disks, the fewer in a row collapse (McNamara & Young), and below 0.5 any
-/// dense spot does so within a few collision times (measured: a driven dense gas stops the
-/// clock within 10⁶ events for every α ≤ 0.5). Above it a collapse is possible too, in
-/// dense piles; the stall detector then stops the run ([`crate::RunEnd::Stalled`]).
+/// Below this disk-disk restitution the collapse guards may not both be off (tc = v_el = 0
+/// is refused): the more inelastic the disks, the fewer in a row collapse (McNamara &
+/// Young), and strongly inelastic disks do so in any dense spot within a few collision
+/// times (on the old code a dense driven gas with α = 0.2 and both guards off reached only
+/// t = 0.07 s in 10⁶ events). Above it a collapse is possible too, in dense piles; the
+/// stall detector then stops the run ([`crate::RunEnd::Stalled`]).
 pub const ALPHA_UNGUARDED: f64 = 0.5;
 
 /// Every parameter a user can set, in display order (the order of [`SPECS`]).
