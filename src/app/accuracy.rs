@@ -16,7 +16,12 @@ use egui::Color32;
 use serde::{Deserialize, Serialize};
 
 use super::state::FieldSettings;
+use prices::PresetPrice;
+use prices_table::{MEASURED, PRICES};
 pub use grainbox_measure::fields::Convergence;
+
+pub mod prices;
+mod prices_table;
 use grainbox_measure::fields::DEFAULT_DT;
 
 /// Target error of a fresh app, as a fraction (2 %).
@@ -234,24 +239,6 @@ pub struct Knobs {
     pub target: f64,
 }
 
-/// What a preset costs, measured (see [`Preset::price`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Price {
-    /// Extra wall time per simulated second that the field sampling adds to the bare
-    /// event loop, fraction (0.12 = +12 %): the median over the runs.
-    pub overhead: f64,
-    /// The lowest and highest `overhead` measured (the machine was shared).
-    pub overhead_spread: (f64, f64),
-    /// "maps converged to" after 10 simulated s of averaging, fraction: the median over
-    /// the seeds.
-    pub error_10s: f64,
-    /// The lowest and highest `error_10s` over the seeds.
-    pub error_spread: (f64, f64),
-    /// "maps converged to" after 60 simulated s of averaging, fraction (median over the
-    /// seeds): a window stops improving once full.
-    pub error_60s: f64,
-}
-
 impl Preset {
     /// Every preset, cheapest first.
     pub const ALL: [Preset; 3] = [Preset::QuickLook, Preset::Classroom, Preset::Measurement];
@@ -337,73 +324,74 @@ impl Preset {
         )
     }
 
-    /// Its measured price on the `experiment` scene (N = 1000), on this project's 2-core
-    /// machine while other builds ran, 15 December 2026, by
-    /// what is now `cargo run --release -- bench presets` (then an ignored test, built
-    /// with `CARGO_PROFILE_DEV_OPT_LEVEL=3`): 20 s of warm-up without sampling, then 10
-    /// simulated s with each preset's sampler and without any, 3 seeds × 5 rounds,
-    /// interleaved (the errors from the first round, run on to 60 s). The app's periodic map and analysis refresh (every 0.25 s of wall
-    /// time, whatever the preset) is not included.
-    pub fn price(self) -> Price {
-        match self {
-            Preset::QuickLook => PRICE_QUICK,
-            Preset::Classroom => PRICE_CLASSROOM,
-            Preset::Measurement => PRICE_MEASUREMENT,
-        }
+    /// Its measured accuracy, by `grainbox bench accuracy` ([`prices::PRICES`]).
+    pub fn price(self) -> PresetPrice {
+        let k = Self::ALL.iter().position(|&p| p == self).unwrap_or(0);
+        PRICES.presets[k]
     }
 
-    /// How its price was measured, with the spread (the price label's hover text).
-    pub fn price_details(self) -> String {
-        let p = self.price();
-        let pc = |x: f64| format!("{:+.0} %", 100.0 * x);
+    /// The expected error of its maps after `t` simulated seconds of averaging, in the
+    /// bench's measure (RMS of the ν, T and u maps' relative errors against the exact
+    /// model, on its own cells): a window holds at most its own length.
+    pub fn error_after(self, t: f64) -> f64 {
+        let window = self.knobs().window;
+        let t = if window > 0.0 { t.min(window) } else { t };
+        self.price().error_after(t)
+    }
+
+    /// Its price in a few words: "±9 % after 10 s, ±4 % after 60 s".
+    pub fn price_text(self) -> String {
         format!(
-            "Measured on the experiment scene (N = 1000) after 20 s of warm-up. Time: wall \
-             time the field sampling adds per simulated second, median of 15 runs \
-             ({} … {}: the machine was shared). Error: \"maps converged to\" after 10 s \
-             of averaging (3 seeds: {} … {}) and after 60 s.",
-            pc(p.overhead_spread.0),
-            pc(p.overhead_spread.1),
-            percent(p.error_spread.0),
-            percent(p.error_spread.1)
+            "{} after 10 s, {} after 60 s",
+            percent(self.error_after(10.0)),
+            percent(self.error_after(60.0))
         )
     }
 
-    /// Its price in a few words: "+3 % time, ±9 % after 10 s, ±8 % after 60 s".
-    pub fn price_text(self) -> String {
+    /// What the price means and where it comes from (the price label's hover text).
+    pub fn price_details(self) -> String {
         let p = self.price();
+        let k = self.knobs();
+        let reach = match (p.time_to(k.target), k.window) {
+            (t, _) if !t.is_finite() => format!(
+                "{} is out of reach: its bias floor is {}",
+                percent(k.target),
+                prices::pct(p.bias)
+            ),
+            (t, w) if w > 0.0 && t > w => format!(
+                "{} needs ≈ {} of averaging, more than its {} window",
+                percent(k.target),
+                duration(t),
+                duration(w)
+            ),
+            (t, _) => format!(
+                "{} needs ≈ {} of averaging (≈ {} of CPU at full speed)",
+                percent(k.target),
+                duration(t),
+                duration(t * p.cost)
+            ),
+        };
+        let line = PRICES
+            .targets
+            .iter()
+            .find(|t| (t.target - k.target).abs() < 1e-9)
+            .map(|t| format!(" Cheapest for {}: {}.", percent(t.target), prices::choice_text(&t.cells)))
+            .unwrap_or_default();
         format!(
-            "+{:.0} % time, {} after 10 s, {} after 60 s",
-            100.0 * p.overhead,
-            percent(p.error_10s),
-            percent(p.error_60s)
+            "Error of the maps against the exact model on its own cells (RMS of the ν, T \
+             and u maps' relative errors; the readout above shows ν and T only): bias {}, \
+             {} after 10 s and {} after 60 s of averaging; {reach}. Against the exact fields \
+             its {} mm cells are at best {} off (the detail they cannot show).{line} \
+             Measured by {}.",
+            prices::bias_text(p.bias, p.bias_err),
+            percent(self.error_after(10.0)),
+            percent(self.error_after(60.0)),
+            k.cell,
+            prices::pct(p.resolution),
+            MEASURED
         )
     }
 }
-
-// Measured prices: see `Preset::price` for how and when (overhead from 15 runs each,
-// errors from 3 seeds; the machine was shared with two other builds, so the overheads
-// scatter by ±15 %).
-const PRICE_QUICK: Price = Price {
-    overhead: 0.020,
-    overhead_spread: (-0.073, 0.161),
-    error_10s: 0.0460,
-    error_spread: (0.0453, 0.0529),
-    error_60s: 0.0470,
-};
-const PRICE_CLASSROOM: Price = Price {
-    overhead: 0.060,
-    overhead_spread: (-0.187, 0.145),
-    error_10s: 0.0475,
-    error_spread: (0.0473, 0.0478),
-    error_60s: 0.0306,
-};
-const PRICE_MEASUREMENT: Price = Price {
-    overhead: 0.106,
-    overhead_spread: (-0.137, 0.176),
-    error_10s: 0.0464,
-    error_spread: (0.0452, 0.0467),
-    error_60s: 0.0249,
-};
 
 #[cfg(test)]
 mod tests {

@@ -1,54 +1,77 @@
 //! `grainbox bench accuracy`: what accuracy costs. For every accuracy knob, the error of
-//! the maps against a long reference run and the wall time the maps took.
+//! the maps split into bias (what the setting gets wrong however long one averages) and
+//! noise (what more averaging removes), the wall time the maps took, and from those the
+//! price of a target error.
 //!
 //! # Runs
-//! Every run starts from the scene (default `experiment`, plus `--set`s) with seed
-//! `--seed`, warms up for [`WARMUP`] simulated seconds (not timed; the same for every
-//! row) and then samples the fields for the knob's averaging time. `wall_time_s` is the
-//! wall time of that sampling phase, the simulation included. One knob is varied at a
-//! time from the default setting: averaging [`AVERAGING`] s, fields every 10 ms on 10 mm
-//! cells, the scene's tc and v_el, its base.
+//! Every setting runs with `--seeds` independent seeds (`--seed`, `--seed` + 1, …), in
+//! parallel on every core. A run starts from the scene (default `experiment`, plus
+//! `--set`s), is warmed up until the gas has relaxed (the relaxation criterion of the
+//! app and `grainbox run`, [`grainbox_measure::relaxation`]) and then averages for the
+//! setting's time. One knob is varied at a time from the default setting: [`AVERAGING`]
+//! s of averaging, fields every 10 ms on 10 mm cells, the scene's collapse guards. The
+//! field knobs (sampling interval, cell size, the app's presets, the averaging time) do
+//! not change a trajectory: their samplers all run on the same default runs. The physics
+//! knobs (`tc`, `v_el`, friction's step) have runs of their own.
 //!
 //! # References
-//! The most accurate setting, with another seed (`--seed` + 1000), for [`REFERENCE`]
-//! simulated seconds: fields every 2 ms on 5 mm cells, no collapse guards
-//! (tc = v_el = 0, the exact inelastic hard-disk model). The `friction_dt` knob runs with
-//! friction γ = [`FRICTION`] 1/s and has its own reference (the same, with friction at
-//! dt = 1 ms, the scene's default step; each tick costs O(N)); the `base` knob compares both bases with a reference on the exact
-//! piston. `--scale F` multiplies every duration; `--quick` multiplies all but the
-//! warm-ups by another 0.2.
+//! The exact model (no collapse guards, tc = v_el = 0) with `--references` other seeds
+//! (`--seed` + 1000, …), [`REFERENCE`] s of averaging each: fields every 2 ms on 2.5 mm
+//! cells, and every 5 ms on each cell size a row uses. Friction's step has its own
+//! reference ([`FRICTION`] 1/s at the step [`FRICTION_REFERENCE_DT`]).
 //!
-//! # Error
-//! [`grainbox_measure::compare`]: the RMS of the relative L2 differences of the density,
-//! temperature and velocity maps, the reference's cells as points. `intensity_error` is
-//! |I − I_ref|/|I_ref| of the convection intensity.
+//! # Error, bias, noise
+//! [`grainbox_measure::bias`]: the relative L2 norms of the ν, T and u maps and their
+//! RMS, split into bias² and noise² with jackknife errors over the seeds. Two readings:
+//! *on the row's own cells* (against the reference on the same grid: the bias of the
+//! cell averages the setting reports) and *against the exact fields* (against the
+//! 2.5 mm reference: the detail a coarser grid cannot show counts too).
+//!
+//! # Wall time
+//! A separate timing run of each setting (one seed, [`TIMING`] s) gives its cost per
+//! simulated second as the CPU time of its thread (the wall time on an idle core; the
+//! machine may be shared), or the wall time where the system does not say.
+//!
+//! `--scale F` multiplies every averaging time; `--quick` multiplies them by another 0.2.
 
-use std::io::Write as _;
-use std::path::{Path, PathBuf};
+mod report;
+mod runs;
+
+use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
+use rayon::prelude::*;
 
 use super::CliError;
 use super::args::{self, Setting, apply};
-use super::plot::{Chart, Series, loglog};
-use grainbox_core::{Scene, SimParams, Simulation};
-use grainbox_measure::analysis::convection;
-use grainbox_measure::compare::{MapError, map_error, reference_noise};
-use grainbox_measure::fields::{FieldConfig, FieldSampler, Fields};
+use grainbox_core::{Scene, SimParams};
+use grainbox_measure::fields::FieldConfig;
+use runs::{Done, Job};
 
-/// Warm-up before every run, simulated s (× `--scale`; `--quick` keeps it).
-pub const WARMUP: f64 = 20.0;
-/// Averaging time of the runs that vary another knob, simulated s (× `--scale`).
-pub const AVERAGING: f64 = 50.0;
-/// Averaging time of the reference runs, simulated s (× `--scale`).
-pub const REFERENCE: f64 = 1000.0;
-/// Averaging time of the piston reference, simulated s (× `--scale`).
-pub const PISTON_REFERENCE: f64 = 500.0;
-/// Averaging time of the friction runs and of their reference, simulated s (× `--scale`).
-pub const FRICTION_TIMES: (f64, f64) = (30.0, 60.0);
-/// Friction rate of the `friction_dt` knob, 1/s.
+/// Averaging time of every row but the `averaging_time_s` ones, simulated s (× `--scale`).
+pub const AVERAGING: f64 = 40.0;
+/// The `averaging_time_s` rows, simulated s (× `--scale`).
+pub const AVERAGING_TIMES: [f64; 5] = [5.0, 10.0, 20.0, 40.0, 80.0];
+/// Averaging time of each reference run, simulated s (× `--scale`).
+pub const REFERENCE: f64 = 160.0;
+/// Averaging time of the friction rows and of their reference runs, simulated s
+/// (× `--scale`).
+pub const FRICTION_TIME: f64 = 30.0;
+/// Friction rate of the `friction_dt_s` rows, 1/s.
 pub const FRICTION: f64 = 1.0;
+/// Friction's step in its reference, s.
+pub const FRICTION_REFERENCE_DT: f64 = 0.003;
+/// Averaging time of each timing run, simulated s (× `--scale`).
+pub const TIMING: f64 = 10.0;
+/// Added to `--seed` for the reference runs.
+pub const REFERENCE_SEEDS: u64 = 1000;
+/// Added to `--seed` for the model comparison's runs.
+pub const MODEL_SEEDS: u64 = 2000;
+/// Cell and sampling interval of the finest reference maps, mm and s.
+pub const FINE: (f64, f64) = (2.5, 0.002);
+/// Sampling interval of the reference maps on the rows' grids, s.
+pub const REFERENCE_DT: f64 = 0.005;
 
 /// Flags of `grainbox bench accuracy`.
 #[derive(Args, Debug)]
@@ -62,73 +85,296 @@ pub struct AccuracyArgs {
     /// Override a scene parameter, `key=value` (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = args::setting)]
     pub sets: Vec<Setting>,
-    /// A rougher run in about a third of the time: averaging times and references × 0.2
-    /// (the warm-ups stay).
+    /// A rougher table in about a fifth of the time: every averaging time × 0.2.
     #[arg(long)]
     pub quick: bool,
-    /// Multiplies every simulated duration (warm-up, averaging, references): 4 for
-    /// a slower, more accurate table.
+    /// Multiplies every averaging time (rows, references, timing runs): 4 for a slower,
+    /// sharper table.
     #[arg(long, default_value_t = 1.0, value_parser = args::positive)]
     pub scale: f64,
-    /// Seed of the runs (the references use seed + 1000).
+    /// First seed of the runs (the references start at seed + 1000).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Independent runs (seeds) per setting, at least 3.
+    #[arg(long, default_value_t = 6, value_parser = at_least_three)]
+    pub seeds: usize,
+    /// Independent reference runs, at least 3.
+    #[arg(long, default_value_t = 6, value_parser = at_least_three)]
+    pub references: usize,
+    /// Also write the app's price table (the presets' prices and the price of each
+    /// target) to this Rust file, e.g. src/app/prices_table.rs.
+    #[arg(long, value_name = "FILE")]
+    pub prices: Option<PathBuf>,
 }
 
-/// How one run is set up.
-#[derive(Clone, Copy, Debug)]
-struct Setup {
+/// A whole number ≥ 3 (the jackknife over seeds needs three).
+fn at_least_three(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(v) if v >= 3 => Ok(v),
+        _ => Err("must be a whole number ≥ 3".to_owned()),
+    }
+}
+
+/// What a row is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Group {
+    /// One accuracy knob varied from the default setting.
+    Knob,
+    /// An accuracy preset of the app (its cells and sampling interval).
+    Preset,
+    /// Another model, not an accuracy knob: compared with the default model's runs.
+    Model,
+}
+
+/// Which runs a row's maps come from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Source {
+    /// The default runs' sampler `sampler`, after `time` s of averaging.
+    Fan { sampler: usize, time: f64 },
+    /// Runs of its own: physics set `set`.
+    Own { set: usize },
+}
+
+/// What a row is judged against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Against {
+    /// The exact model's reference runs.
+    Exact,
+    /// The friction reference runs.
+    Friction,
+    /// The default model's runs (a model comparison).
+    Default,
+}
+
+impl Against {
+    /// Its name in accuracy.csv.
+    pub fn name(self) -> &'static str {
+        match self {
+            Against::Exact => "exact",
+            Against::Friction => "friction",
+            Against::Default => "default",
+        }
+    }
+}
+
+/// One row of the table: a setting.
+#[derive(Clone, Debug)]
+pub struct Row {
+    /// The knob (`grid_mm`), `preset` or `model`.
+    pub knob: &'static str,
+    /// Its value as printed.
+    pub value: String,
+    /// Its value as a number (NaN for a name).
+    pub number: f64,
+    /// Knob, preset or model.
+    pub group: Group,
+    /// Whether this is the default setting.
+    pub default: bool,
+    /// The physics.
+    pub params: SimParams,
+    /// The maps.
+    pub field: FieldConfig,
+    /// Averaging time, simulated s.
+    pub time: f64,
+    /// What it is judged against.
+    pub against: Against,
+    source: Source,
+}
+
+/// Physics that runs with its own seeds: params, averaging time, one sampler.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct PhysicsSet {
     params: SimParams,
-    seed: u64,
-    warmup: f64,
     time: f64,
     field: FieldConfig,
+    /// Added to `--seed` for its first run: references and model comparisons use seeds
+    /// of their own, independent of the runs they are compared with.
+    seeds_from: u64,
 }
 
-/// What one run gave.
-struct Outcome {
-    fields: Fields,
-    intensity: f64,
-    wall: f64,
+/// Everything to run.
+struct Plan {
+    rows: Vec<Row>,
+    /// The default runs' samplers.
+    fan: Vec<FieldConfig>,
+    /// Averaging times at which the default runs keep their maps.
+    fan_times: Vec<f64>,
+    /// The runs of their own (the first is the friction reference).
+    sets: Vec<PhysicsSet>,
+    /// The exact reference's samplers (the first is the finest).
+    reference: Vec<FieldConfig>,
 }
-
-fn run(s: &Setup) -> Result<Outcome, CliError> {
-    let mut sim =
-        Simulation::new(s.params, s.seed).map_err(|e| CliError::BadInput(e.to_string()))?;
-    sim.advance(s.warmup);
-    let mut sampler = FieldSampler::new(&sim, s.field);
-    let t0 = sim.time();
-    let clock = Instant::now();
-    sim.run(t0 + s.time, u64::MAX, &mut sampler);
-    let wall = clock.elapsed().as_secs_f64();
-    let fields = sampler.fields();
-    let intensity = convection(&fields, sim.geometry()).intensity;
-    Ok(Outcome {
-        fields,
-        intensity,
-        wall,
-    })
-}
-
-/// One row of accuracy.csv.
-struct Row {
-    knob: &'static str,
-    value: String,
-    wall: f64,
-    error: MapError,
-    intensity_error: f64,
-    sim_time: f64,
-    reference: &'static str,
-}
-
-/// The CSV header of accuracy.csv.
-pub const HEADER: &str = "knob,value,wall_time_s,error,error_density,error_temperature,\
-error_velocity,intensity_error,coverage,sim_time_s,reference";
 
 fn set(mut p: SimParams, key: &str, value: &str) -> Result<SimParams, CliError> {
     p.set(key, value)
         .map_err(|e| CliError::BadInput(format!("{key}={value}: {e}")))?;
     Ok(p)
+}
+
+fn field(cell: f64, dt: f64) -> FieldConfig {
+    FieldConfig {
+        cell,
+        dt,
+        ..FieldConfig::default()
+    }
+}
+
+/// The rows and runs for `scene` at `scale`.
+fn plan(scene: SimParams, scale: f64) -> Result<Plan, CliError> {
+    let default_field = FieldConfig::default();
+    let t = AVERAGING * scale;
+    let mut fan = vec![default_field];
+    let mut rows = Vec::new();
+    let mut sets: Vec<PhysicsSet> = Vec::new();
+    let friction = set(scene, "friction", &FRICTION.to_string())?;
+    // The friction reference first.
+    let friction_time = FRICTION_TIME * scale;
+    sets.push(PhysicsSet {
+        params: set(
+            set(friction, "tc", "0")?,
+            "v_el",
+            "0",
+        )
+        .and_then(|p| set(p, "friction_dt", &FRICTION_REFERENCE_DT.to_string()))?,
+        time: friction_time,
+        field: default_field,
+        seeds_from: REFERENCE_SEEDS,
+    });
+    let mut row = |knob: &'static str,
+                   value: String,
+                   number: f64,
+                   group: Group,
+                   params: SimParams,
+                   field: FieldConfig,
+                   time: f64,
+                   against: Against,
+                   fan: &mut Vec<FieldConfig>,
+                   sets: &mut Vec<PhysicsSet>| {
+        let source = if params == scene {
+            let sampler = match fan.iter().position(|f| *f == field) {
+                Some(k) => k,
+                None => {
+                    fan.push(field);
+                    fan.len() - 1
+                }
+            };
+            Source::Fan { sampler, time }
+        } else {
+            let s = PhysicsSet {
+                params,
+                time,
+                field,
+                seeds_from: if group == Group::Model { MODEL_SEEDS } else { 0 },
+            };
+            let set = match sets.iter().position(|x| *x == s) {
+                Some(k) => k,
+                None => {
+                    sets.push(s);
+                    sets.len() - 1
+                }
+            };
+            Source::Own { set }
+        };
+        let default = params == scene && field == default_field && (time - t).abs() < 1e-9;
+        rows.push(Row {
+            knob,
+            value,
+            number,
+            group,
+            default,
+            params,
+            field,
+            time,
+            against,
+            source,
+        });
+    };
+    use Against::{Default, Exact, Friction};
+    use Group::{Knob, Model, Preset};
+    let (f, s) = (&mut fan, &mut sets);
+    for a in AVERAGING_TIMES {
+        let time = a * scale;
+        row("averaging_time_s", fmt(time), time, Knob, scene, default_field, time, Exact, f, s);
+    }
+    for dt in [0.003, 0.01, 0.03, 0.1] {
+        let c = field(default_field.cell, dt);
+        row("sample_dt_s", fmt(dt), dt, Knob, scene, c, t, Exact, f, s);
+    }
+    for cell in [5.0, 10.0, 20.0, 40.0] {
+        let c = field(cell, default_field.dt);
+        row("grid_mm", fmt(cell), cell, Knob, scene, c, t, Exact, f, s);
+    }
+    let tc = scene.tc;
+    for v in [tc, 1e-4, 1e-3] {
+        let p = set(scene, "tc", &v.to_string())?;
+        row("tc_s", fmt(v), v, Knob, p, default_field, t, Exact, f, s);
+    }
+    let v_el = scene.v_el;
+    for v in [v_el, 10.0, 50.0] {
+        let p = set(scene, "v_el", &v.to_string())?;
+        row("v_el_mm_s", fmt(v), v, Knob, p, default_field, t, Exact, f, s);
+    }
+    for dt in [0.1, 0.03, 0.01] {
+        let p = set(friction, "friction_dt", &dt.to_string())?;
+        let time = friction_time;
+        row("friction_dt_s", fmt(dt), dt, Knob, p, default_field, time, Friction, f, s);
+    }
+    for p in crate::app::accuracy::Preset::ALL {
+        let k = p.knobs();
+        let c = field(k.cell, k.dt);
+        row("preset", p.name().into(), f64::NAN, Preset, scene, c, t, Exact, f, s);
+    }
+    let piston = set(scene, "base", "piston")?;
+    row("model", "base=piston".into(), f64::NAN, Model, piston, default_field, t, Default, f, s);
+    // The exact reference: the finest maps, then every grid a row uses.
+    let mut reference = vec![field(FINE.0, FINE.1)];
+    for r in &rows {
+        if r.against == Exact && !reference[1..].iter().any(|c| c.cell == r.field.cell) {
+            reference.push(field(r.field.cell, REFERENCE_DT));
+        }
+    }
+    let mut fan_times: Vec<f64> = rows
+        .iter()
+        .filter_map(|r| match r.source {
+            Source::Fan { time, .. } => Some(time),
+            Source::Own { .. } => None,
+        })
+        .collect();
+    fan_times.sort_by(f64::total_cmp);
+    fan_times.dedup();
+    Ok(Plan {
+        rows,
+        fan,
+        fan_times,
+        sets,
+        reference,
+    })
+}
+
+/// Which runs a job is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    /// The exact reference.
+    Reference,
+    /// The default runs with the field knobs' samplers.
+    Fan,
+    /// Runs of physics set `k` ([`Plan::sets`]).
+    Set(usize),
+    /// A timing run.
+    Timing(Timed),
+}
+
+/// What a timing run times.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Timed {
+    /// Row `k`'s setting.
+    Row(usize),
+    /// The bare event loop of the scene.
+    Bare,
+    /// The exact reference with all its samplers.
+    Reference,
+    /// The friction reference.
+    FrictionReference,
 }
 
 /// Runs `grainbox bench accuracy`.
@@ -139,267 +385,101 @@ pub fn bench_accuracy(args: &AccuracyArgs) -> Result<(), CliError> {
         args.scale
     };
     let scene = apply(args.scene.params, &args.sets)?;
+    let exact = set(set(scene, "tc", "0")?, "v_el", "0")?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| CliError::Io(format!("cannot create {}: {e}", args.out.display())))?;
     let clock = Instant::now();
-    let default_field = FieldConfig::default();
-    let fine_field = FieldConfig {
-        cell: 5.0,
-        dt: 0.002,
-        ..FieldConfig::default()
-    };
-    let base = Setup {
-        params: scene,
-        seed: args.seed,
-        warmup: WARMUP * args.scale,
-        time: AVERAGING * scale,
-        field: default_field,
-    };
-    let exact = set(set(scene, "tc", "0")?, "v_el", "0")?;
-    let reference = |params: SimParams, time: f64| Setup {
+    let plan = plan(scene, scale)?;
+    let (k, j) = (args.seeds as u64, args.references as u64);
+    let mut jobs: Vec<(Kind, Job)> = Vec::new();
+    let job = |params, seed, time, fields: Vec<FieldConfig>, snapshots, timing| Job {
         params,
-        seed: args.seed.wrapping_add(1000),
-        time: time * scale,
-        field: fine_field,
-        ..base
+        seed,
+        time,
+        fields,
+        snapshots,
+        timing,
     };
-    let say = |what: &str, o: &Outcome| {
-        eprintln!(
-            "grainbox: [{:>5.0} s] {what}: {:.1} s wall",
-            clock.elapsed().as_secs_f64(),
-            o.wall
-        );
-    };
-    // References.
-    let main_ref = run(&reference(exact, REFERENCE))?;
-    say("reference", &main_ref);
-    let friction_exact = set(
-        set(exact, "friction", &FRICTION.to_string())?,
-        "friction_dt",
-        "1e-3",
-    )?;
-    let friction_ref = run(&reference(friction_exact, FRICTION_TIMES.1))?;
-    say("friction reference", &friction_ref);
-    let piston_ref = run(&reference(set(exact, "base", "piston")?, PISTON_REFERENCE))?;
-    say("piston reference", &piston_ref);
-
-    let mut cases: Vec<(&'static str, String, Setup, &'static str)> = Vec::new();
-    for t in [10.0, 30.0, 100.0, 300.0] {
-        let s = Setup {
-            time: t * scale,
-            ..base
-        };
-        cases.push(("averaging_time_s", fmt(t * scale), s, "main"));
+    for i in 0..j {
+        let seed = args.seed.wrapping_add(REFERENCE_SEEDS + i);
+        let refs = plan.reference.clone();
+        jobs.push((Kind::Reference, job(exact, seed, REFERENCE * scale, refs, vec![], false)));
     }
-    for dt in [0.003, 0.01, 0.03, 0.1] {
-        let field = FieldConfig {
-            dt,
-            ..default_field
-        };
-        cases.push(("sample_dt_s", fmt(dt), Setup { field, ..base }, "main"));
+    let last = plan.fan_times.last().copied().unwrap_or(AVERAGING * scale);
+    let mut snapshots = plan.fan_times.clone();
+    snapshots.pop();
+    for i in 0..k {
+        let seed = args.seed.wrapping_add(i);
+        let fan = plan.fan.clone();
+        jobs.push((Kind::Fan, job(scene, seed, last, fan, snapshots.clone(), false)));
     }
-    for cell in [5.0, 10.0, 20.0, 40.0] {
-        let field = FieldConfig {
-            cell,
-            ..default_field
-        };
-        cases.push(("grid_mm", fmt(cell), Setup { field, ..base }, "main"));
-    }
-    for tc in ["1e-5", "1e-4", "1e-3"] {
-        let params = set(scene, "tc", tc)?;
-        cases.push(("tc_s", tc.into(), Setup { params, ..base }, "main"));
-    }
-    for v in ["0.1", "10", "50"] {
-        let params = set(scene, "v_el", v)?;
-        cases.push(("v_el_mm_s", v.into(), Setup { params, ..base }, "main"));
-    }
-    for dt in ["0.03", "0.01", "0.003"] {
-        let params = set(
-            set(scene, "friction", &FRICTION.to_string())?,
-            "friction_dt",
-            dt,
-        )?;
-        let s = Setup {
-            params,
-            time: FRICTION_TIMES.0 * scale,
-            ..base
-        };
-        cases.push(("friction_dt_s", dt.into(), s, "friction"));
-    }
-    for b in ["thermal", "piston"] {
-        let params = set(scene, "base", b)?;
-        cases.push(("base", b.into(), Setup { params, ..base }, "piston"));
-    }
-
-    let mut rows = Vec::new();
-    for (knob, value, setup, against) in cases {
-        let o = run(&setup)?;
-        say(&format!("{knob} = {value}"), &o);
-        let r = match against {
-            "friction" => &friction_ref,
-            "piston" => &piston_ref,
-            _ => &main_ref,
-        };
-        rows.push(Row {
-            knob,
-            value,
-            wall: o.wall,
-            error: map_error(&o.fields, &r.fields),
-            intensity_error: ((o.intensity - r.intensity) / r.intensity).abs(),
-            sim_time: setup.time,
-            reference: against,
-        });
-    }
-    let total = clock.elapsed().as_secs_f64();
-    write_csv(&args.out.join("accuracy.csv"), &rows)?;
-    let series = knob_series(&rows);
-    loglog(
-        &args.out.join("accuracy.png"),
-        &Chart {
-            title: &format!(
-                "Error of the maps against wall time ({}), one knob varied per line",
-                args.scene.name
-            ),
-            x_label: "wall time of the averaging (s)",
-            y_label: "RMS relative error of ν, T, u",
-            series: &series,
-            empty: "no run had cells to compare with its reference",
-        },
-    )?;
-    let refs = [
-        ("main", &main_ref, REFERENCE),
-        ("friction", &friction_ref, FRICTION_TIMES.1),
-        ("piston", &piston_ref, PISTON_REFERENCE),
-    ];
-    let md = markdown(args, scale, &rows, &refs, total);
-    std::fs::write(args.out.join("accuracy.md"), &md)?;
-    print!("{md}");
-    eprintln!(
-        "grainbox: bench accuracy took {total:.0} s; wrote accuracy.csv, accuracy.png, \
-         accuracy.md in {}",
-        args.out.display()
-    );
-    Ok(())
-}
-
-/// A number as short text: up to 4 significant digits.
-fn fmt(v: f64) -> String {
-    let s = format!("{v:.4}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s.is_empty() || s == "-" || v.abs() < 1e-3 {
-        format!("{v:e}")
-    } else {
-        s.to_string()
-    }
-}
-
-fn knob_series(rows: &[Row]) -> Vec<Series> {
-    let mut knobs: Vec<&str> = Vec::new();
-    for r in rows {
-        if !knobs.contains(&r.knob) {
-            knobs.push(r.knob);
+    for (n, s) in plan.sets.iter().enumerate() {
+        let count = if n == 0 { j } else { k };
+        for i in 0..count {
+            let seed = args.seed.wrapping_add(s.seeds_from + i);
+            jobs.push((Kind::Set(n), job(s.params, seed, s.time, vec![s.field], vec![], false)));
         }
     }
-    knobs
-        .iter()
-        .map(|k| Series {
-            label: k
-                .trim_end_matches("_mm_s")
-                .trim_end_matches("_mm")
-                .trim_end_matches("_s")
-                .replace('_', " "),
-            points: rows
-                .iter()
-                .filter(|r| r.knob == *k)
-                .map(|r| (r.wall, r.error.combined()))
-                .collect(),
-            errors: Vec::new(),
+    let timing = TIMING * scale;
+    let mut timed: Vec<(SimParams, FieldConfig)> = Vec::new();
+    for (n, r) in plan.rows.iter().enumerate() {
+        if !timed.contains(&(r.params, r.field)) {
+            timed.push((r.params, r.field));
+            let tj = job(r.params, args.seed, timing, vec![r.field], vec![], true);
+            jobs.push((Kind::Timing(Timed::Row(n)), tj));
+        }
+    }
+    let fr = plan.sets[0];
+    for (what, tj) in [
+        (Timed::FrictionReference, job(fr.params, args.seed, timing, vec![fr.field], vec![], true)),
+        (Timed::Bare, job(scene, args.seed, timing, vec![], vec![], true)),
+        (Timed::Reference, job(exact, args.seed, timing, plan.reference.clone(), vec![], true)),
+    ] {
+        jobs.push((Kind::Timing(what), tj));
+    }
+    // The longest first, so that the cores finish together.
+    jobs.sort_by(|a, b| {
+        let cost = |j: &Job| j.time * (1.0 + j.fields.len() as f64) / speed(&j.params);
+        cost(&b.1).total_cmp(&cost(&a.1))
+    });
+    let total = jobs.len();
+    let counter = std::sync::atomic::AtomicUsize::new(0);
+    let done: Vec<Result<(Kind, Done), CliError>> = jobs
+        .into_par_iter()
+        .map(|(kind, job)| {
+            let d = runs::run(&job)?;
+            let n = counter.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            eprintln!(
+                "grainbox: [{:>4.0} s] {n}/{total} {kind:?} seed {}: relaxed at {:.1} s{}, \
+                 {:.0} s averaged in {:.1} s",
+                clock.elapsed().as_secs_f64(),
+                job.seed,
+                d.settled,
+                if d.gave_up { " (gave up)" } else { "" },
+                job.time,
+                d.cost
+            );
+            Ok((kind, d))
         })
-        .collect()
-}
-
-fn write_csv(path: &Path, rows: &[Row]) -> Result<(), CliError> {
-    let mut csv = std::io::BufWriter::new(std::fs::File::create(path)?);
-    writeln!(csv, "{HEADER}")?;
-    for r in rows {
-        writeln!(
-            csv,
-            "{},{},{:.4},{:.5},{:.5},{:.5},{:.5},{:.5},{:.4},{},{}",
-            r.knob,
-            r.value,
-            r.wall,
-            r.error.combined(),
-            r.error.density,
-            r.error.temperature,
-            r.error.velocity,
-            r.intensity_error,
-            r.error.coverage,
-            r.sim_time,
-            r.reference
-        )?;
+        .collect();
+    let mut results = Vec::with_capacity(done.len());
+    for d in done {
+        results.push(d?);
     }
-    csv.flush()?;
-    Ok(())
+    let measured = report::Measured::collect(&plan, results);
+    report::write(args, scale, &plan, &measured, clock.elapsed().as_secs_f64())
 }
 
-fn pct(v: f64) -> String {
-    if v.is_finite() {
-        format!("{:.1} %", 100.0 * v)
+/// A rough relative speed of `p`'s event loop (for ordering the jobs only).
+fn speed(p: &SimParams) -> f64 {
+    if p.friction > 0.0 {
+        (p.friction_dt / 0.1).min(1.0)
     } else {
-        "–".into()
+        1.0
     }
 }
 
-fn markdown(
-    args: &AccuracyArgs,
-    scale: f64,
-    rows: &[Row],
-    refs: &[(&str, &Outcome, f64)],
-    total: f64,
-) -> String {
-    let mut s = String::new();
-    s.push_str(&format!(
-        "Scene `{}`{}, seed {}, averaging times × {scale}, warm-ups {:.0} s; {total:.0} s in all. Error = RMS of the \
-         relative L2 errors of ν, T and u against the reference (see README).\n\n",
-        args.scene.name,
-        if args.sets.is_empty() {
-            String::new()
-        } else {
-            let sets: Vec<String> = args.sets.iter().map(|s| format!("{}={}", s.key, s.value)).collect();
-            format!(" ({})", sets.join(", "))
-        },
-        args.seed,
-        WARMUP * args.scale,
-    ));
-    s.push_str("| knob | value | wall s | error | ν | T | u | intensity |\n");
-    s.push_str("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
-    for r in rows {
-        s.push_str(&format!(
-            "| {} | {} | {:.2} | {} | {} | {} | {} | {} |\n",
-            r.knob,
-            r.value,
-            r.wall,
-            pct(r.error.combined()),
-            pct(r.error.density),
-            pct(r.error.temperature),
-            pct(r.error.velocity),
-            pct(r.intensity_error),
-        ));
-    }
-    s.push_str("\nReferences (their own statistical error in the same norm; an independent run as good as a reference reads ≈ √2 × this):\n\n");
-    s.push_str("| reference | simulated s | wall s | noise | ν | T | u |\n");
-    s.push_str("| --- | --- | --- | --- | --- | --- | --- |\n");
-    for (name, o, t) in refs {
-        let n = reference_noise(&o.fields);
-        s.push_str(&format!(
-            "| {name} | {:.0} | {:.1} | {} | {} | {} | {} |\n",
-            t * scale,
-            o.wall,
-            pct(n.combined()),
-            pct(n.density),
-            pct(n.temperature),
-            pct(n.velocity),
-        ));
-    }
-    s
+/// A number as short text (accuracy.csv's values).
+pub fn fmt(v: f64) -> String {
+    crate::app::accuracy::prices::short(v)
 }

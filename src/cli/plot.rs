@@ -166,6 +166,108 @@ pub fn linear(path: &Path, chart: &Chart<'_>) -> Result<(), CliError> {
     })
 }
 
+/// One setting on an error chart: its expected error √(floor² + noise_wall/w) against
+/// the wall time w, its bias floor, and its measured points.
+pub struct Curve {
+    /// Legend text.
+    pub label: String,
+    /// The bias floor (≥ 0).
+    pub floor: f64,
+    /// Whether the floor is resolved (drawn dashed only then).
+    pub floor_resolved: bool,
+    /// noise² × wall time, s: the noise after w s of wall time is √(noise_wall/w).
+    pub noise_wall: f64,
+    /// Measured (wall s, error, its standard error).
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+/// One panel of [`error_panels`].
+pub struct Panel<'a> {
+    /// Title above the panel.
+    pub title: &'a str,
+    /// Label of the x axis, with its unit.
+    pub x_label: &'a str,
+    /// Label of the y axis.
+    pub y_label: &'a str,
+    /// The settings.
+    pub curves: &'a [Curve],
+}
+
+/// Writes log–log error charts side by side (760 × 560 px each) to `path`: for every
+/// curve the expected error against wall time (solid), its bias floor (dashed, where
+/// resolved: more time stops helping there) and the measured points with error bars.
+pub fn error_panels(path: &Path, panels: &[Panel<'_>]) -> Result<(), CliError> {
+    let width = 760 * panels.len().max(1) as u32;
+    png(path, (width, 560), |root| {
+        let areas = root.split_evenly((1, panels.len().max(1)));
+        for (panel, area) in panels.iter().zip(&areas) {
+            let walls = || panel.curves.iter().flat_map(|c| c.points.iter().map(|p| p.0));
+            let (x0, x1) = decades(walls().map(|w| w / 3.0).chain(walls().map(|w| w * 30.0)));
+            let ys = panel
+                .curves
+                .iter()
+                .flat_map(|c| c.points.iter().map(|p| p.1).chain([c.floor]));
+            let (y0, y1) = decades(ys);
+            let (xa, xb) = (10f64.powi(x0), 10f64.powi(x1));
+            let mut c = builder(area, panel.title)
+                .build_cartesian_2d((xa..xb).log_scale(), (10f64.powi(y0)..10f64.powi(y1)).log_scale())
+                .map_err(drawing)?;
+            let chart = Chart {
+                title: panel.title,
+                x_label: panel.x_label,
+                y_label: panel.y_label,
+                series: &[],
+                empty: "",
+            };
+            axes(&mut c, &chart, &|v| format!("{v}"))?;
+            for (k, curve) in panel.curves.iter().enumerate() {
+                let col = COLOURS[k % COLOURS.len()];
+                let line: Vec<(f64, f64)> = (0..=80)
+                    .map(|i| {
+                        let w = xa * (xb / xa).powf(f64::from(i) / 80.0);
+                        (w, (curve.floor.powi(2) + curve.noise_wall / w).sqrt())
+                    })
+                    .filter(|p| p.1.is_finite() && p.1 > 0.0)
+                    .collect();
+                c.draw_series(LineSeries::new(line, col.stroke_width(2)))
+                    .map_err(drawing)?
+                    .label(&curve.label)
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2))
+                    });
+                if curve.floor_resolved && curve.floor > 0.0 {
+                    c.draw_series(DashedLineSeries::new(
+                        [(xa, curve.floor), (xb, curve.floor)],
+                        8,
+                        6,
+                        col.stroke_width(1),
+                    ))
+                    .map_err(drawing)?;
+                }
+                let pts: Vec<&(f64, f64, f64)> = curve
+                    .points
+                    .iter()
+                    .filter(|p| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite())
+                    .collect();
+                c.draw_series(pts.iter().filter(|p| p.2.is_finite() && p.1 - p.2 > 0.0).map(
+                    |&&(x, y, e)| ErrorBar::new_vertical(x, y - e, y, y + e, col.stroke_width(1), 6),
+                ))
+                .map_err(drawing)?;
+                c.draw_series(pts.iter().map(|&&(x, y, _)| Circle::new((x, y), 3, col.filled())))
+                    .map_err(drawing)?;
+            }
+            c.configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(BG.mix(0.85))
+                .border_style(GRID)
+                .label_font(text(13, FG))
+                .draw()
+                .map_err(drawing)?;
+        }
+        Ok(())
+    })
+}
+
 /// The axes, labelled, ticks in the foreground colour, a faint grid.
 fn axes<'a, 'b: 'a, X, Y>(
     c: &mut ChartContext<'a, Canvas<'b>, Cartesian2d<X, Y>>,

@@ -12,6 +12,7 @@
 //! T = ⟨|v − u|²⟩ / 2 (mm²/s²).
 
 pub mod analysis;
+pub mod bias;
 pub mod compare;
 pub mod display;
 pub mod fields;
