@@ -60,21 +60,39 @@ fn bench_effects_writes_effects_csv() {
 fn bench_accuracy_writes_csv_png_and_md() {
     let dir = out_dir("bench-accuracy");
     let d = dir.to_str().expect("utf-8 path");
-    // Scale 0.1: averaging runs of 1–30 simulated s, long enough for every map to have
-    // cells to compare (at 0.005 most errors are NaN).
-    grainbox(&[
-        "bench", "accuracy", "--out", d, "--scale", "0.1", "--set", "n=100",
+    // Scale 0.1 on 100 disks, 3 seeds: averaging runs of 0.5–16 simulated s, long
+    // enough for every map to have cells to compare.
+    grainbox_ok(&[
+        "bench",
+        "accuracy",
+        "--out",
+        d,
+        "--scale",
+        "0.1",
+        "--set",
+        "n=100",
+        "--seeds",
+        "3",
+        "--references",
+        "3",
     ]);
     let csv = std::fs::read_to_string(dir.join("accuracy.csv")).expect("accuracy.csv");
     let mut lines = csv.lines();
     let header = lines.next().expect("header");
     assert!(
         header.starts_with(
-            "knob,value,wall_time_s,error,error_density,error_temperature,error_velocity,\
-             intensity_error,coverage,sim_time_s"
+            "knob,value,wall_time_s,error,bias,bias_err,noise,noise_err,error_density,\
+             error_temperature,error_velocity,bias_density,bias_temperature,bias_velocity"
         ),
         "{header}"
     );
+    let columns: Vec<&str> = header.split(',').collect();
+    let col = |name: &str| {
+        columns
+            .iter()
+            .position(|c| *c == name)
+            .unwrap_or_else(|| panic!("no {name} in {header}"))
+    };
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     for knob in [
         "averaging_time_s",
@@ -86,43 +104,56 @@ fn bench_accuracy_writes_csv_png_and_md() {
     ] {
         let n = rows.iter().filter(|r| r[0] == knob).count();
         assert!(n >= 3, "{n} rows for {knob}");
+        assert!(
+            rows.iter()
+                .filter(|r| r[0] == knob)
+                .all(|r| r[col("group")] == "knob")
+        );
     }
-    assert_eq!(rows.iter().filter(|r| r[0] == "base").count(), 2);
-    let number = |r: &[&str], i: usize| -> f64 { r[i].parse().expect("a number") };
+    // The base model is no knob: one model comparison, labelled as such.
+    assert_eq!(rows.iter().filter(|r| r[0] == "base").count(), 0);
+    let model: Vec<&Vec<&str>> = rows.iter().filter(|r| r[col("group")] == "model").collect();
+    assert_eq!(model.len(), 1, "{csv}");
+    assert_eq!(model[0][col("reference")], "default");
+    assert_eq!(rows.iter().filter(|r| r[0] == "preset").count(), 3);
+    let number = |r: &[&str], name: &str| -> f64 { r[col(name)].parse().expect("a number") };
     for r in &rows {
-        let (wall, error, coverage) = (number(r, 2), number(r, 3), number(r, 8));
+        let (wall, coverage) = (number(r, "wall_time_s"), number(r, "coverage"));
         assert!(wall > 0.0, "{r:?}");
-        // An error wherever some cells compare, and only there.
-        assert_eq!(error.is_finite(), coverage > 0.0, "{r:?}");
-        assert!(error.is_nan() || error > 0.0, "{r:?}");
         assert!((0.0..=1.0).contains(&coverage), "{r:?}");
+        assert_eq!(number(r, "seeds"), 3.0, "{r:?}");
+        if coverage > 0.0 {
+            let (error, bias, noise) = (number(r, "error"), number(r, "bias"), number(r, "noise"));
+            assert!(error > 0.0 && noise > 0.0 && bias >= 0.0, "{r:?}");
+            assert!(number(r, "bias_err") >= 0.0, "{r:?}");
+            // error² = bias² + noise² (the bias clipped at zero when below its error).
+            assert!(error * error + 1e-8 >= noise * noise, "{r:?}");
+        }
     }
-    // Longer averaging, smaller errors: the density error falls like t^−0.5 (noise),
-    // the combined error more slowly (the velocity's bias). Slopes over 1–30 s measured
-    // with seeds 1–6: −0.41 to −0.45 for the density, −0.28 to −0.38 combined.
+    // Longer averaging, less noise: about 1/√t over 0.5–8 s (a factor 4 down over 16×
+    // the time, give or take the seeds' scatter).
     let averaging: Vec<&Vec<&str>> = rows.iter().filter(|r| r[0] == "averaging_time_s").collect();
     for r in &averaging {
-        assert_eq!(number(r, 1), number(r, 9), "simulated time: {r:?}");
-    }
-    for (column, slopes) in [(4, -0.5..-0.36), (3, -0.45..-0.22)] {
-        let errors: Vec<f64> = averaging.iter().map(|r| number(r, column)).collect();
-        assert!(
-            errors.windows(2).all(|w| w[1] < w[0]),
-            "{}: {errors:?}",
-            header.split(',').nth(column).unwrap_or("?")
-        );
-        let (first, last) = (averaging[0], averaging[averaging.len() - 1]);
-        let slope =
-            (errors[errors.len() - 1] / errors[0]).ln() / (number(last, 1) / number(first, 1)).ln();
-        assert!(
-            slopes.contains(&slope),
-            "column {column}: slope {slope}, {errors:?}"
+        assert_eq!(
+            number(r, "value"),
+            number(r, "sim_time_s"),
+            "simulated time: {r:?}"
         );
     }
+    let (first, last) = (averaging[0], averaging[averaging.len() - 1]);
+    let slope = (number(last, "noise") / number(first, "noise")).ln()
+        / (number(last, "sim_time_s") / number(first, "sim_time_s")).ln();
+    assert!((-0.8..-0.3).contains(&slope), "noise slope {slope}");
     let png = std::fs::read(dir.join("accuracy.png")).expect("accuracy.png");
     assert_eq!(&png[1..4], b"PNG");
     let md = std::fs::read_to_string(dir.join("accuracy.md")).expect("accuracy.md");
-    assert!(md.contains("| knob | value | wall s | error |"), "{md}");
+    assert!(
+        md.contains("| knob | value | wall s | error | bias | noise |"),
+        "{md}"
+    );
+    assert!(md.contains("| target error |"), "{md}");
+    let table = std::fs::read_to_string(dir.join("prices_table.rs")).expect("prices_table.rs");
+    assert!(table.contains("pub const PRICES: Prices"), "{table}");
 }
 
 #[test]

@@ -16,9 +16,9 @@ use egui::Color32;
 use serde::{Deserialize, Serialize};
 
 use super::state::FieldSettings;
+pub use grainbox_measure::fields::Convergence;
 use prices::PresetPrice;
 use prices_table::{MEASURED, PRICES};
-pub use grainbox_measure::fields::Convergence;
 
 pub mod prices;
 mod prices_table;
@@ -334,8 +334,6 @@ impl Preset {
     /// bench's measure (RMS of the ν, T and u maps' relative errors against the exact
     /// model, on its own cells): a window holds at most its own length.
     pub fn error_after(self, t: f64) -> f64 {
-        let window = self.knobs().window;
-        let t = if window > 0.0 { t.min(window) } else { t };
         self.price().error_after(t)
     }
 
@@ -375,7 +373,13 @@ impl Preset {
             .targets
             .iter()
             .find(|t| (t.target - k.target).abs() < 1e-9)
-            .map(|t| format!(" Cheapest for {}: {}.", percent(t.target), prices::choice_text(&t.cells)))
+            .map(|t| {
+                format!(
+                    " Cheapest for {}: {}.",
+                    percent(t.target),
+                    prices::choice_text(&t.cells)
+                )
+            })
             .unwrap_or_default();
         format!(
             "Error of the maps against the exact model on its own cells (RMS of the ν, T \

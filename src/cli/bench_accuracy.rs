@@ -58,6 +58,9 @@ pub const REFERENCE: f64 = 160.0;
 /// Averaging time of the friction rows and of their reference runs, simulated s
 /// (× `--scale`).
 pub const FRICTION_TIME: f64 = 30.0;
+/// Averaging time of each friction reference run, simulated s (× `--scale`): twice the
+/// rows', so that the references' mean has 1/√2 of the rows' noise.
+pub const FRICTION_REFERENCE_TIME: f64 = 60.0;
 /// Friction rate of the `friction_dt_s` rows, 1/s.
 pub const FRICTION: f64 = 1.0;
 /// Friction's step in its reference, s.
@@ -230,13 +233,9 @@ fn plan(scene: SimParams, scale: f64) -> Result<Plan, CliError> {
     // The friction reference first.
     let friction_time = FRICTION_TIME * scale;
     sets.push(PhysicsSet {
-        params: set(
-            set(friction, "tc", "0")?,
-            "v_el",
-            "0",
-        )
-        .and_then(|p| set(p, "friction_dt", &FRICTION_REFERENCE_DT.to_string()))?,
-        time: friction_time,
+        params: set(set(friction, "tc", "0")?, "v_el", "0")
+            .and_then(|p| set(p, "friction_dt", &FRICTION_REFERENCE_DT.to_string()))?,
+        time: FRICTION_REFERENCE_TIME * scale,
         field: default_field,
         seeds_from: REFERENCE_SEEDS,
     });
@@ -264,7 +263,7 @@ fn plan(scene: SimParams, scale: f64) -> Result<Plan, CliError> {
                 params,
                 time,
                 field,
-                seeds_from: if group == Group::Model { MODEL_SEEDS } else { 0 },
+                seeds_from: if group == Model { MODEL_SEEDS } else { 0 },
             };
             let set = match sets.iter().position(|x| *x == s) {
                 Some(k) => k,
@@ -294,7 +293,18 @@ fn plan(scene: SimParams, scale: f64) -> Result<Plan, CliError> {
     let (f, s) = (&mut fan, &mut sets);
     for a in AVERAGING_TIMES {
         let time = a * scale;
-        row("averaging_time_s", fmt(time), time, Knob, scene, default_field, time, Exact, f, s);
+        row(
+            "averaging_time_s",
+            fmt(time),
+            time,
+            Knob,
+            scene,
+            default_field,
+            time,
+            Exact,
+            f,
+            s,
+        );
     }
     for dt in [0.003, 0.01, 0.03, 0.1] {
         let c = field(default_field.cell, dt);
@@ -312,20 +322,64 @@ fn plan(scene: SimParams, scale: f64) -> Result<Plan, CliError> {
     let v_el = scene.v_el;
     for v in [v_el, 10.0, 50.0] {
         let p = set(scene, "v_el", &v.to_string())?;
-        row("v_el_mm_s", fmt(v), v, Knob, p, default_field, t, Exact, f, s);
+        row(
+            "v_el_mm_s",
+            fmt(v),
+            v,
+            Knob,
+            p,
+            default_field,
+            t,
+            Exact,
+            f,
+            s,
+        );
     }
     for dt in [0.1, 0.03, 0.01] {
         let p = set(friction, "friction_dt", &dt.to_string())?;
         let time = friction_time;
-        row("friction_dt_s", fmt(dt), dt, Knob, p, default_field, time, Friction, f, s);
+        row(
+            "friction_dt_s",
+            fmt(dt),
+            dt,
+            Knob,
+            p,
+            default_field,
+            time,
+            Friction,
+            f,
+            s,
+        );
     }
     for p in crate::app::accuracy::Preset::ALL {
         let k = p.knobs();
         let c = field(k.cell, k.dt);
-        row("preset", p.name().into(), f64::NAN, Preset, scene, c, t, Exact, f, s);
+        row(
+            "preset",
+            p.name().into(),
+            f64::NAN,
+            Preset,
+            scene,
+            c,
+            t,
+            Exact,
+            f,
+            s,
+        );
     }
     let piston = set(scene, "base", "piston")?;
-    row("model", "base=piston".into(), f64::NAN, Model, piston, default_field, t, Default, f, s);
+    row(
+        "model",
+        "base=piston".into(),
+        f64::NAN,
+        Model,
+        piston,
+        default_field,
+        t,
+        Default,
+        f,
+        s,
+    );
     // The exact reference: the finest maps, then every grid a row uses.
     let mut reference = vec![field(FINE.0, FINE.1)];
     for r in &rows {
@@ -403,7 +457,10 @@ pub fn bench_accuracy(args: &AccuracyArgs) -> Result<(), CliError> {
     for i in 0..j {
         let seed = args.seed.wrapping_add(REFERENCE_SEEDS + i);
         let refs = plan.reference.clone();
-        jobs.push((Kind::Reference, job(exact, seed, REFERENCE * scale, refs, vec![], false)));
+        jobs.push((
+            Kind::Reference,
+            job(exact, seed, REFERENCE * scale, refs, vec![], false),
+        ));
     }
     let last = plan.fan_times.last().copied().unwrap_or(AVERAGING * scale);
     let mut snapshots = plan.fan_times.clone();
@@ -411,13 +468,19 @@ pub fn bench_accuracy(args: &AccuracyArgs) -> Result<(), CliError> {
     for i in 0..k {
         let seed = args.seed.wrapping_add(i);
         let fan = plan.fan.clone();
-        jobs.push((Kind::Fan, job(scene, seed, last, fan, snapshots.clone(), false)));
+        jobs.push((
+            Kind::Fan,
+            job(scene, seed, last, fan, snapshots.clone(), false),
+        ));
     }
     for (n, s) in plan.sets.iter().enumerate() {
         let count = if n == 0 { j } else { k };
         for i in 0..count {
             let seed = args.seed.wrapping_add(s.seeds_from + i);
-            jobs.push((Kind::Set(n), job(s.params, seed, s.time, vec![s.field], vec![], false)));
+            jobs.push((
+                Kind::Set(n),
+                job(s.params, seed, s.time, vec![s.field], vec![], false),
+            ));
         }
     }
     let timing = TIMING * scale;
@@ -431,9 +494,25 @@ pub fn bench_accuracy(args: &AccuracyArgs) -> Result<(), CliError> {
     }
     let fr = plan.sets[0];
     for (what, tj) in [
-        (Timed::FrictionReference, job(fr.params, args.seed, timing, vec![fr.field], vec![], true)),
-        (Timed::Bare, job(scene, args.seed, timing, vec![], vec![], true)),
-        (Timed::Reference, job(exact, args.seed, timing, plan.reference.clone(), vec![], true)),
+        (
+            Timed::FrictionReference,
+            job(fr.params, args.seed, timing, vec![fr.field], vec![], true),
+        ),
+        (
+            Timed::Bare,
+            job(scene, args.seed, timing, vec![], vec![], true),
+        ),
+        (
+            Timed::Reference,
+            job(
+                exact,
+                args.seed,
+                timing,
+                plan.reference.clone(),
+                vec![],
+                true,
+            ),
+        ),
     ] {
         jobs.push((Kind::Timing(what), tj));
     }

@@ -133,23 +133,6 @@ fn builder<'a, 'b, 'c>(
     b
 }
 
-/// Writes a log–log chart (900 × 560 px) to `path`.
-pub fn loglog(path: &Path, chart: &Chart<'_>) -> Result<(), CliError> {
-    let points = || chart.series.iter().flat_map(|s| usable(s, true));
-    let (x0, x1) = decades(points().map(|p| p.0));
-    let (y0, y1) = decades(points().map(|p| p.1));
-    let x = 10f64.powi(x0)..10f64.powi(x1);
-    let y = 10f64.powi(y0)..10f64.powi(y1);
-    png(path, (900, 560), |root| {
-        let mut c = builder(root, chart.title)
-            .build_cartesian_2d(x.log_scale(), y.log_scale())
-            .map_err(drawing)?;
-        // Decades as the shortest decimal: 0.001, 0.01, 10.
-        axes(&mut c, chart, &|v| format!("{v}"))?;
-        draw_lines(&mut c, chart.series, true, chart.empty)
-    })
-}
-
 /// Writes a linear chart from 0 (760 × 520 px) to `path`, with error bars where the
 /// series have them.
 pub fn linear(path: &Path, chart: &Chart<'_>) -> Result<(), CliError> {
@@ -201,16 +184,27 @@ pub fn error_panels(path: &Path, panels: &[Panel<'_>]) -> Result<(), CliError> {
     png(path, (width, 560), |root| {
         let areas = root.split_evenly((1, panels.len().max(1)));
         for (panel, area) in panels.iter().zip(&areas) {
-            let walls = || panel.curves.iter().flat_map(|c| c.points.iter().map(|p| p.0));
+            let walls = || {
+                panel
+                    .curves
+                    .iter()
+                    .flat_map(|c| c.points.iter().map(|p| p.0))
+            };
             let (x0, x1) = decades(walls().map(|w| w / 3.0).chain(walls().map(|w| w * 30.0)));
-            let ys = panel
-                .curves
-                .iter()
-                .flat_map(|c| c.points.iter().map(|p| p.1).chain([c.floor]));
-            let (y0, y1) = decades(ys);
             let (xa, xb) = (10f64.powi(x0), 10f64.powi(x1));
+            // Every point, floor and where each curve ends on the right.
+            let ys = panel.curves.iter().flat_map(|c| {
+                c.points
+                    .iter()
+                    .map(|p| p.1)
+                    .chain([c.floor, (c.floor.powi(2) + c.noise_wall / xb).sqrt()])
+            });
+            let (y0, y1) = decades(ys);
             let mut c = builder(area, panel.title)
-                .build_cartesian_2d((xa..xb).log_scale(), (10f64.powi(y0)..10f64.powi(y1)).log_scale())
+                .build_cartesian_2d(
+                    (xa..xb).log_scale(),
+                    (10f64.powi(y0)..10f64.powi(y1)).log_scale(),
+                )
                 .map_err(drawing)?;
             let chart = Chart {
                 title: panel.title,
@@ -249,12 +243,19 @@ pub fn error_panels(path: &Path, panels: &[Panel<'_>]) -> Result<(), CliError> {
                     .iter()
                     .filter(|p| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite())
                     .collect();
-                c.draw_series(pts.iter().filter(|p| p.2.is_finite() && p.1 - p.2 > 0.0).map(
-                    |&&(x, y, e)| ErrorBar::new_vertical(x, y - e, y, y + e, col.stroke_width(1), 6),
-                ))
+                c.draw_series(
+                    pts.iter()
+                        .filter(|p| p.2.is_finite() && p.1 - p.2 > 0.0)
+                        .map(|&&(x, y, e)| {
+                            ErrorBar::new_vertical(x, y - e, y, y + e, col.stroke_width(1), 6)
+                        }),
+                )
                 .map_err(drawing)?;
-                c.draw_series(pts.iter().map(|&&(x, y, _)| Circle::new((x, y), 3, col.filled())))
-                    .map_err(drawing)?;
+                c.draw_series(
+                    pts.iter()
+                        .map(|&&(x, y, _)| Circle::new((x, y), 3, col.filled())),
+                )
+                .map_err(drawing)?;
             }
             c.configure_series_labels()
                 .position(SeriesLabelPosition::UpperRight)

@@ -195,8 +195,7 @@ fn channels(runs: &[Fields], refs: &[Fields]) -> (Vec<Channel>, f64) {
         for ix in 0..r0.nx {
             let c = r0.index(ix, iy);
             let (px, py) = (r0.x[ix], r0.y[iy]);
-            let cells: Option<Vec<usize>> =
-                runs.iter().map(|f| cell_at(f, px, py)).collect();
+            let cells: Option<Vec<usize>> = runs.iter().map(|f| cell_at(f, px, py)).collect();
             let Some(cells) = cells else {
                 continue;
             };

@@ -23,6 +23,9 @@ pub struct PresetPrice {
     pub cell: f64,
     /// Sampling interval the bench measured, s.
     pub dt: f64,
+    /// The preset's averaging window, simulated s (0: cumulative): its maps hold at most
+    /// this much averaging. The bench averages cumulatively; the window caps the time.
+    pub window: f64,
     /// Bias of its maps on its own cells (fraction; ≤ 0 means none resolved).
     pub bias: f64,
     /// One-sigma upper error of `bias`.
@@ -37,8 +40,14 @@ pub struct PresetPrice {
 }
 
 impl PresetPrice {
-    /// The expected error after `t` simulated seconds of averaging, √(bias² + noise_t/t).
+    /// The expected error after `t` simulated seconds of averaging, √(bias² + noise_t/t),
+    /// t capped at the window.
     pub fn error_after(&self, t: f64) -> f64 {
+        let t = if self.window > 0.0 {
+            t.min(self.window)
+        } else {
+            t
+        };
         (self.bias.max(0.0).powi(2) + self.noise_t / t).sqrt()
     }
 
@@ -91,17 +100,54 @@ pub struct Prices {
 /// The targets of the price table, fractions.
 pub const TARGETS: [f64; 4] = [0.10, 0.05, 0.02, 0.01];
 
-/// A finite f64 as Rust source (∞ as `f64::INFINITY`).
+/// `v` to four significant digits (the measurements are not better); ±∞ and NaN stay.
+pub fn round4(v: f64) -> f64 {
+    if v.is_finite() {
+        format!("{v:.3e}").parse().unwrap_or(v)
+    } else {
+        v
+    }
+}
+
+/// Every number of `p` to four significant digits ([`round4`]): what `prices_table.rs`
+/// holds, so the bench's report quotes exactly the app's numbers.
+pub fn rounded(p: &Prices) -> Prices {
+    let r = round4;
+    let choice = |c: Choice| Choice {
+        value: r(c.value),
+        wall: r(c.wall),
+        time: r(c.time),
+        floor: r(c.floor),
+        ..c
+    };
+    Prices {
+        presets: p.presets.map(|q| PresetPrice {
+            cell: r(q.cell),
+            dt: r(q.dt),
+            window: r(q.window),
+            bias: r(q.bias),
+            bias_err: r(q.bias_err),
+            resolution: r(q.resolution),
+            noise_t: r(q.noise_t),
+            cost: r(q.cost),
+            ..q
+        }),
+        targets: p.targets.map(|t| TargetPrice {
+            target: r(t.target),
+            cells: choice(t.cells),
+            fields: choice(t.fields),
+        }),
+    }
+}
+
+/// A number as Rust source, to four significant digits (∞ as `f64::INFINITY`).
 fn lit(v: f64) -> String {
     if v.is_infinite() {
         "f64::INFINITY".into()
     } else if v.is_nan() {
         "f64::NAN".into()
     } else {
-        // Four significant digits: the measurements are not better.
-        let s = format!("{v:.3e}");
-        let x: f64 = s.parse().unwrap_or(v);
-        format!("{x:?}")
+        format!("{:?}", round4(v))
     }
 }
 
@@ -122,11 +168,12 @@ pub fn render(measured: &str, p: &Prices) -> String {
         let _ = writeln!(
             s,
             "        PresetPrice {{\n            preset: {:?},\n            cell: {},\n            \
-             dt: {},\n            bias: {},\n            bias_err: {},\n            resolution: {},\n            \
+             dt: {},\n            window: {},\n            bias: {},\n            bias_err: {},\n            resolution: {},\n            \
              noise_t: {},\n            cost: {},\n        }},",
             q.preset,
             lit(q.cell),
             lit(q.dt),
+            lit(q.window),
             lit(q.bias),
             lit(q.bias_err),
             lit(q.resolution),
@@ -245,16 +292,21 @@ pub fn markdown(p: &Prices) -> String {
         );
     }
     s.push_str(
-        "\n| preset | cells | sampling | bias on its cells | against the exact fields | error after 10 s | after 60 s | CPU s per simulated s |\n\
-         | --- | --- | --- | --- | --- | --- | --- | --- |\n",
+        "\n| preset | cells | sampling | averaging | bias on its cells | against the exact fields | error after 10 s | after 60 s | CPU s per simulated s |\n\
+         | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
     );
     for q in &p.presets {
         let _ = writeln!(
             s,
-            "| {} | {} mm | {} ms | {} | {} | {} | {} | {:.3} |",
+            "| {} | {} mm | {} ms | {} | {} | {} | {} | {} | {:.3} |",
             q.preset,
             short(q.cell),
             short(1e3 * q.dt),
+            if q.window > 0.0 {
+                format!("{} s window", short(q.window))
+            } else {
+                "cumulative".to_owned()
+            },
             bias_text(q.bias, q.bias_err),
             pct(q.resolution),
             pct(q.error_after(10.0)),
@@ -263,4 +315,81 @@ pub fn markdown(p: &Prices) -> String {
         );
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::Preset;
+    use super::super::prices_table::{MEASURED, PRICES};
+    use super::*;
+
+    #[test]
+    fn the_table_is_what_the_bench_writes() {
+        assert_eq!(
+            render(MEASURED, &PRICES),
+            include_str!("prices_table.rs"),
+            "prices_table.rs is not render()'s: regenerate it with `grainbox bench accuracy \
+             --prices src/app/accuracy/prices_table.rs`"
+        );
+    }
+
+    #[test]
+    fn the_presets_priced_are_the_apps() {
+        for (q, p) in PRICES.presets.iter().zip(Preset::ALL) {
+            let k = p.knobs();
+            assert_eq!(
+                (q.preset, q.cell, q.dt, q.window),
+                (p.name(), k.cell, k.dt, k.window)
+            );
+            assert!(q.noise_t > 0.0 && q.cost > 0.0, "{q:?}");
+        }
+        for (t, target) in PRICES.targets.iter().zip(TARGETS) {
+            assert_eq!(t.target, target);
+        }
+    }
+
+    #[test]
+    fn the_docs_quote_the_same_prices() {
+        let doc = include_str!("../../../docs/accuracy-and-effects.md");
+        let table = markdown(&PRICES);
+        assert!(
+            doc.contains(&table),
+            "docs/accuracy-and-effects.md does not quote the price table:\n{table}"
+        );
+    }
+
+    #[test]
+    fn noise_falls_as_one_over_root_time_and_the_bias_stays() {
+        let p = PresetPrice {
+            preset: "x",
+            cell: 10.0,
+            dt: 0.01,
+            window: 0.0,
+            bias: 0.03,
+            bias_err: 0.005,
+            resolution: 0.1,
+            noise_t: 0.0016 * 40.0,
+            cost: 0.02,
+        };
+        // 4 % noise after 40 s on a 3 % bias: 5 %.
+        assert!((p.error_after(40.0) - 0.05).abs() < 1e-12);
+        assert!((p.time_to(0.05) - 40.0).abs() < 1e-9);
+        assert!(p.time_to(0.03).is_infinite());
+        assert!(p.time_to(0.02).is_infinite());
+        let w = PresetPrice { window: 20.0, ..p };
+        assert_eq!(w.error_after(60.0), p.error_after(20.0));
+        assert_eq!(bias_text(0.03, 0.005), "3.0 ± 0.5 %");
+        assert_eq!(bias_text(0.003, 0.005), "< 0.8 %");
+        let c = Choice {
+            knob: "grid_mm",
+            value: 5.0,
+            wall: f64::INFINITY,
+            time: f64::INFINITY,
+            floor: 0.078,
+        };
+        assert_eq!(
+            choice_text(&c),
+            "unreachable: bias floor 7.8 % (`grid_mm` = 5)"
+        );
+    }
 }

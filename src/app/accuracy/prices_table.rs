@@ -10,6 +10,7 @@ const P: PresetPrice = PresetPrice {
     preset: "quick",
     cell: 20.0,
     dt: 0.05,
+    window: 0.0,
     bias: 0.0,
     bias_err: 0.0,
     resolution: 0.0,

@@ -128,7 +128,10 @@ fn maps_of<'m>(m: &'m Measured, plan: &Plan, source: Source) -> Vec<&'m Maps> {
                 .iter()
                 .position(|&t| (t - time).abs() < 1e-9)
                 .unwrap_or(0);
-            m.fan.iter().filter_map(|run| run.get(k)?.get(sampler)).collect()
+            m.fan
+                .iter()
+                .filter_map(|run| run.get(k)?.get(sampler))
+                .collect()
         }
         Source::Own { set } => m.sets[set].iter().collect(),
     }
@@ -246,6 +249,7 @@ pub fn prices(rows: &[Analysed<'_>]) -> Prices {
         match a {
             Some(a) => PresetPrice {
                 preset: p.name(),
+                window: p.knobs().window,
                 cell: a.row.field.cell,
                 dt: a.row.field.dt,
                 bias: a.own.combined.bias(),
@@ -256,6 +260,7 @@ pub fn prices(rows: &[Analysed<'_>]) -> Prices {
             },
             None => PresetPrice {
                 preset: p.name(),
+                window: p.knobs().window,
                 cell: f64::NAN,
                 dt: f64::NAN,
                 bias: f64::NAN,
@@ -334,9 +339,7 @@ fn intensity_text(i: (f64, f64, f64)) -> String {
 
 fn table(rows: &[&Analysed<'_>], fine: bool) -> String {
     let mut s = String::new();
-    s.push_str(
-        "| knob | value | wall s | error | bias | noise | bias ν | bias T | bias u |",
-    );
+    s.push_str("| knob | value | wall s | error | bias | noise | bias ν | bias T | bias u |");
     if fine {
         s.push_str(" exact fields: error | bias |");
     }
@@ -367,7 +370,12 @@ fn table(rows: &[&Analysed<'_>], fine: bool) -> String {
         if fine {
             match &a.fine {
                 Some(f) => {
-                    let _ = write!(s, " {} | {} |", pct(f.combined.error()), bias_of(&f.combined));
+                    let _ = write!(
+                        s,
+                        " {} | {} |",
+                        pct(f.combined.error()),
+                        bias_of(&f.combined)
+                    );
                 }
                 None => s.push_str(" – | – |"),
             }
@@ -409,7 +417,7 @@ fn markdown(
         "Scene `{}`{}, {} seeds per setting (from {}), {} reference runs, averaging times × \
          {scale}; {total:.0} s in all. Wall s: {clock}. Error, bias and noise: the RMS of the \
          relative L2 norms of ν, T and u, for one run of the row's averaging time (see \
-         README). A bias is \"x ± σ\" when resolved (bias² above twice its error), else \
+         docs/accuracy-and-effects.md). A bias is \"x ± σ\" when resolved (bias² above twice its error), else \
          \"< bound\" (one sigma). Bold: the default setting.\n",
         args.scene.name,
         if sets.is_empty() {
@@ -433,10 +441,18 @@ fn markdown(
         1e3 * super::FRICTION_REFERENCE_DT
     );
     s.push_str(&table(&friction, false));
-    let presets: Vec<&Analysed<'_>> = rows.iter().filter(|a| a.row.group == Group::Preset).collect();
-    s.push_str("\nThe app's presets (their cells and sampling interval, cumulative averaging):\n\n");
+    let presets: Vec<&Analysed<'_>> = rows
+        .iter()
+        .filter(|a| a.row.group == Group::Preset)
+        .collect();
+    s.push_str(
+        "\nThe app's presets (their cells and sampling interval, cumulative averaging):\n\n",
+    );
     s.push_str(&table(&presets, true));
-    let models: Vec<&Analysed<'_>> = rows.iter().filter(|a| a.row.group == Group::Model).collect();
+    let models: Vec<&Analysed<'_>> = rows
+        .iter()
+        .filter(|a| a.row.group == Group::Model)
+        .collect();
     s.push_str(
         "\nModel comparison, not an accuracy knob: the bias is the difference from the \
          default model's runs (thermal wall), both with the default knobs:\n\n",
@@ -446,6 +462,17 @@ fn markdown(
     s.push_str(&prices::markdown(p));
     // The references against the rows.
     let default = rows.iter().find(|a| a.row.default);
+    // (noise of the friction references' mean, of a friction row's runs' mean)
+    let friction = rows
+        .iter()
+        .find(|a| a.row.against == Against::Friction)
+        .map_or((f64::NAN, f64::NAN), |a| {
+            let o = &a.own;
+            (
+                o.reference_noise2.sqrt(),
+                (o.combined.noise2 / o.runs as f64).sqrt(),
+            )
+        });
     if let Some(d) = default {
         let o = &d.own;
         let ref_noise = o.reference_noise2.sqrt();
@@ -457,7 +484,8 @@ fn markdown(
              second (the bare event loop: {}). On 10 mm cells the mean of the reference runs \
              has a noise of {}: {:.1}× below one default run ({}) and {:.1}× below the mean of \
              the default row's {} runs ({}), so the bias's error is mostly the rows' own. The \
-             friction reference: {} s per simulated second.",
+             friction reference: {} runs of {:.0} s, {} s per simulated second; its mean's noise \
+             {}, {:.1}× below the mean of a friction row's runs ({}).",
             m.reference.len(),
             super::REFERENCE * scale,
             1e3 * FINE.1,
@@ -471,7 +499,12 @@ fn markdown(
             row_mean / ref_noise,
             o.runs,
             pct(row_mean),
+            m.sets[0].len(),
+            super::FRICTION_REFERENCE_TIME * scale,
             format_cost(m.friction_reference_cost),
+            pct(friction.0),
+            friction.1 / friction.0,
+            pct(friction.1),
         );
     }
     let _ = writeln!(
@@ -504,19 +537,28 @@ fn curves(rows: &[Analysed<'_>], fine: bool) -> Vec<Curve> {
         }
     };
     let wanted: &[(&str, &str)] = if fine {
-        &[("grid_mm", "5"), ("grid_mm", "10"), ("grid_mm", "20"), ("grid_mm", "40"), ("tc_s", "1e-3")]
+        &[
+            ("grid_mm", "5"),
+            ("grid_mm", "10"),
+            ("grid_mm", "20"),
+            ("grid_mm", "40"),
+            ("tc_s", "0.001"),
+        ]
     } else {
         &[
             ("grid_mm", "10"),
             ("sample_dt_s", "0.1"),
-            ("tc_s", "1e-3"),
+            ("tc_s", "0.001"),
             ("v_el_mm_s", "50"),
             ("grid_mm", "40"),
         ]
     };
     let mut out = Vec::new();
     for &(knob, value) in wanted {
-        let Some(a) = rows.iter().find(|a| a.row.knob == knob && a.row.value == value) else {
+        let Some(a) = rows
+            .iter()
+            .find(|a| a.row.knob == knob && a.row.value == value)
+        else {
             continue;
         };
         let Some(p) = pick(a) else { continue };
@@ -564,7 +606,8 @@ pub fn write(
     total: f64,
 ) -> Result<(), CliError> {
     let rows = analyse(plan, m, scale);
-    let p = prices(&rows);
+    // Rounded as prices_table.rs holds them: the report and the app quote the same.
+    let p = prices::rounded(&prices(&rows));
     write_csv(&args.out.join("accuracy.csv"), &rows)?;
     let x_label = if cpu_clock() {
         "wall time of the averaging (CPU s of one core)"

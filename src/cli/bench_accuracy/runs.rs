@@ -75,8 +75,6 @@ pub struct Maps {
     pub fields: Fields,
     /// Convection intensity of the fields, mm/s.
     pub intensity: f64,
-    /// Averaging time, simulated s.
-    pub time: f64,
 }
 
 /// What a [`Job`] gave.
@@ -128,7 +126,13 @@ pub fn relax(sim: &mut Simulation) -> (f64, bool) {
         sim.run(t, u64::MAX, &mut r);
     }
     let at = r.state().since().unwrap_or(sim.time());
-    (at, matches!(r.state(), grainbox_measure::relaxation::RelaxState::GaveUp { .. }))
+    (
+        at,
+        matches!(
+            r.state(),
+            grainbox_measure::relaxation::RelaxState::GaveUp { .. }
+        ),
+    )
 }
 
 /// Runs `job`.
@@ -136,14 +140,10 @@ pub fn run(job: &Job) -> Result<Done, CliError> {
     let mut sim =
         Simulation::new(job.params, job.seed).map_err(|e| CliError::BadInput(e.to_string()))?;
     let (settled, gave_up) = relax(&mut sim);
-    let maps = |s: &FieldSampler, sim: &Simulation, time: f64| {
+    let maps = |s: &FieldSampler, sim: &Simulation| {
         let fields = s.fields();
         let intensity = convection(&fields, sim.geometry()).intensity;
-        Maps {
-            fields,
-            intensity,
-            time,
-        }
+        Maps { fields, intensity }
     };
     let t0 = sim.time();
     let mut done = Done {
@@ -161,12 +161,11 @@ pub fn run(job: &Job) -> Result<Done, CliError> {
         done.cost = clock.seconds();
         return Ok(done);
     }
-    let mut fan = Fan(
-        job.fields
-            .iter()
-            .map(|&c| FieldSampler::new(&sim, c))
-            .collect(),
-    );
+    let mut fan = Fan(job
+        .fields
+        .iter()
+        .map(|&c| FieldSampler::new(&sim, c))
+        .collect());
     let mut cost = 0.0;
     let mut stops: Vec<f64> = job.snapshots.clone();
     stops.push(job.time);
@@ -176,14 +175,15 @@ pub fn run(job: &Job) -> Result<Done, CliError> {
         cost += clock.seconds();
         if k < job.snapshots.len() {
             if !job.timing {
-                done.snapshots.push(fan.0.iter().map(|s| maps(s, &sim, t)).collect());
+                done.snapshots
+                    .push(fan.0.iter().map(|s| maps(s, &sim)).collect());
             }
             done.snapshot_costs.push(cost);
         }
     }
     done.cost = cost;
     if !job.timing {
-        done.maps = fan.0.iter().map(|s| maps(s, &sim, job.time)).collect();
+        done.maps = fan.0.iter().map(|s| maps(s, &sim)).collect();
     }
     Ok(done)
 }
