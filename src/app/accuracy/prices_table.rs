@@ -4,34 +4,113 @@
 use super::prices::{Choice, PresetPrice, Prices, TargetPrice};
 
 /// How and when the prices were measured.
-pub const MEASURED: &str = "placeholder";
-
-const P: PresetPrice = PresetPrice {
-    preset: "quick",
-    cell: 20.0,
-    dt: 0.05,
-    window: 0.0,
-    bias: 0.0,
-    bias_err: 0.0,
-    resolution: 0.0,
-    noise_t: 1.0,
-    cost: 0.02,
-};
-const C: Choice = Choice {
-    knob: "none",
-    value: 0.0,
-    wall: 1.0,
-    time: 1.0,
-    floor: 0.0,
-};
-const T: TargetPrice = TargetPrice {
-    target: 0.1,
-    cells: C,
-    fields: C,
-};
+pub const MEASURED: &str = "grainbox bench accuracy on the experiment scene: 6 seeds per setting, averaging times × 1, CPU time (2 shared cores)";
 
 /// The prices.
 pub const PRICES: Prices = Prices {
-    presets: [P, P, P],
-    targets: [T, T, T, T],
+    presets: [
+        PresetPrice {
+            preset: "quick",
+            cell: 20.0,
+            dt: 0.05,
+            window: 5.0,
+            bias: 0.0,
+            bias_err: 0.02511,
+            resolution: 0.1735,
+            noise_t: 0.3675,
+            cost: 0.01517,
+        },
+        PresetPrice {
+            preset: "classroom",
+            cell: 15.0,
+            dt: 0.02,
+            window: 30.0,
+            bias: 0.0,
+            bias_err: 0.02503,
+            resolution: 0.1324,
+            noise_t: 0.456,
+            cost: 0.01528,
+        },
+        PresetPrice {
+            preset: "measurement",
+            cell: 10.0,
+            dt: 0.01,
+            window: 0.0,
+            bias: 0.0,
+            bias_err: 0.02558,
+            resolution: 0.08658,
+            noise_t: 0.6474,
+            cost: 0.01593,
+        },
+    ],
+    targets: [
+        TargetPrice {
+            target: 0.1,
+            cells: Choice {
+                knob: "sample_dt_s",
+                value: 0.03,
+                wall: 0.9023,
+                time: 58.23,
+                floor: 0.0,
+            },
+            fields: Choice {
+                knob: "grid_mm",
+                value: 5.0,
+                wall: 1.766,
+                time: 109.1,
+                floor: 0.03785,
+            },
+        },
+        TargetPrice {
+            target: 0.05,
+            cells: Choice {
+                knob: "sample_dt_s",
+                value: 0.03,
+                wall: 3.609,
+                time: 232.9,
+                floor: 0.0,
+            },
+            fields: Choice {
+                knob: "grid_mm",
+                value: 5.0,
+                wall: 14.18,
+                time: 876.0,
+                floor: 0.03785,
+            },
+        },
+        TargetPrice {
+            target: 0.02,
+            cells: Choice {
+                knob: "sample_dt_s",
+                value: 0.03,
+                wall: 22.56,
+                time: 1456.0,
+                floor: 0.0,
+            },
+            fields: Choice {
+                knob: "grid_mm",
+                value: 5.0,
+                wall: f64::INFINITY,
+                time: f64::INFINITY,
+                floor: 0.03785,
+            },
+        },
+        TargetPrice {
+            target: 0.01,
+            cells: Choice {
+                knob: "sample_dt_s",
+                value: 0.03,
+                wall: 90.23,
+                time: 5823.0,
+                floor: 0.0,
+            },
+            fields: Choice {
+                knob: "grid_mm",
+                value: 5.0,
+                wall: f64::INFINITY,
+                time: f64::INFINITY,
+                floor: 0.03785,
+            },
+        },
+    ],
 };
