@@ -11,6 +11,9 @@ use grainbox_core::scenes::{dense_elastic, paper_scene};
 use grainbox_core::{SimParams, Simulation};
 
 /// Which benchmark.
+// Parsed once per process: the size of its largest variant (a scene's parameters) costs
+// nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand, Debug)]
 pub enum Suite {
     /// Event-loop speed: dense elastic disks, the paper scene, scaling with N.
