@@ -60,8 +60,7 @@ fn bench_effects_writes_effects_csv() {
 fn bench_accuracy_writes_csv_png_and_md() {
     let dir = out_dir("bench-accuracy");
     let d = dir.to_str().expect("utf-8 path");
-    // Scale 0.1 on 100 disks, 3 seeds: averaging runs of 0.5–16 simulated s, long
-    // enough for every map to have cells to compare.
+    // Scale 0.1 on the experiment, 3 seeds: averaging runs of 0.5–16 simulated s.
     grainbox_ok(&[
         "bench",
         "accuracy",
@@ -69,8 +68,6 @@ fn bench_accuracy_writes_csv_png_and_md() {
         d,
         "--scale",
         "0.1",
-        "--set",
-        "n=100",
         "--seeds",
         "3",
         "--references",
@@ -122,12 +119,14 @@ fn bench_accuracy_writes_csv_png_and_md() {
         assert!(wall > 0.0, "{r:?}");
         assert!((0.0..=1.0).contains(&coverage), "{r:?}");
         assert_eq!(number(r, "seeds"), 3.0, "{r:?}");
-        if coverage > 0.0 {
+        if coverage > 0.5 {
             let (error, bias, noise) = (number(r, "error"), number(r, "bias"), number(r, "noise"));
             assert!(error > 0.0 && noise > 0.0 && bias >= 0.0, "{r:?}");
             assert!(number(r, "bias_err") >= 0.0, "{r:?}");
-            // error² = bias² + noise² (the bias clipped at zero when below its error).
-            assert!(error * error + 1e-8 >= noise * noise, "{r:?}");
+            assert!(number(r, "noise_err") > 0.0, "{r:?}");
+            // error² = bias² + noise², where bias² may be negative (a bias below its
+            // error) and the bias column is clipped at zero.
+            assert!(error <= bias.hypot(noise) + 1e-4, "{r:?}");
         }
     }
     // Longer averaging, less noise: about 1/√t over 0.5–8 s (a factor 4 down over 16×

@@ -55,15 +55,22 @@ pub struct Part {
 }
 
 impl Part {
-    /// The bias, √max(bias², 0).
+    /// The bias, √max(bias², 0) (NaN when bias² is).
     pub fn bias(&self) -> f64 {
-        self.bias2.max(0.0).sqrt()
+        if self.bias2.is_nan() {
+            f64::NAN
+        } else {
+            self.bias2.max(0.0).sqrt()
+        }
     }
 
     /// The bias's one-sigma upper error: √(max(bias², 0) + σ) − √max(bias², 0), σ the
     /// standard error of bias². About σ/(2·bias) for a resolved bias; √σ, the one-sigma
     /// upper bound, for a bias consistent with zero.
     pub fn bias_err(&self) -> f64 {
+        if self.bias2.is_nan() {
+            return f64::NAN;
+        }
         let b2 = self.bias2.max(0.0);
         (b2 + self.bias2_err).sqrt() - b2.sqrt()
     }
@@ -78,9 +85,13 @@ impl Part {
         self.bias2 > z * self.bias2_err
     }
 
-    /// The noise of one run, √noise².
+    /// The noise of one run, √noise² (NaN when noise² is).
     pub fn noise(&self) -> f64 {
-        self.noise2.max(0.0).sqrt()
+        if self.noise2.is_nan() {
+            f64::NAN
+        } else {
+            self.noise2.max(0.0).sqrt()
+        }
     }
 
     /// Standard error of the noise, σ(noise²)/(2·noise).
@@ -93,9 +104,14 @@ impl Part {
         }
     }
 
-    /// The expected error of one run, √max(bias² + noise², 0).
+    /// The expected error of one run, √max(bias² + noise², 0) (NaN when either is).
     pub fn error(&self) -> f64 {
-        (self.bias2 + self.noise2).max(0.0).sqrt()
+        let e2 = self.bias2 + self.noise2;
+        if e2.is_nan() {
+            f64::NAN
+        } else {
+            e2.max(0.0).sqrt()
+        }
     }
 }
 

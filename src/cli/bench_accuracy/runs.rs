@@ -37,14 +37,19 @@ impl Clock {
         }
     }
 
-    /// Seconds since the start.
+    /// Seconds since the start: the CPU time, unless it is below [`CPU_RESOLUTION`]
+    /// (the kernel accounts a running thread's time at its scheduler ticks, so a run of
+    /// a few ms may read 0): then the wall time.
     pub fn seconds(&self) -> f64 {
         match (self.cpu, thread_cpu()) {
-            (Some(a), Some(b)) => b - a,
+            (Some(a), Some(b)) if b - a >= CPU_RESOLUTION => b - a,
             _ => self.wall.elapsed().as_secs_f64(),
         }
     }
 }
+
+/// Shortest CPU time [`Clock`] trusts, s.
+pub const CPU_RESOLUTION: f64 = 0.05;
 
 /// Whether [`Clock`] measures CPU time here.
 pub fn cpu_clock() -> bool {
