@@ -105,7 +105,7 @@ pub struct AccuracyArgs {
     #[arg(long, default_value_t = 6, value_parser = at_least_three)]
     pub references: usize,
     /// Also write the app's price table (the presets' prices and the price of each
-    /// target) to this Rust file, e.g. src/app/prices_table.rs.
+    /// target) to this Rust file: src/app/accuracy/prices_table.rs updates the app.
     #[arg(long, value_name = "FILE")]
     pub prices: Option<PathBuf>,
 }
