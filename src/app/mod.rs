@@ -85,6 +85,9 @@ impl GrainboxApp {
                     .join(", "),
             }
         });
+        let clock = app.clock;
+        app.session()
+            .head_start(&move || clock.elapsed().as_secs_f64());
         #[cfg(target_arch = "wasm32")]
         hook::install(app.session.clone(), cc.egui_ctx.clone());
         app

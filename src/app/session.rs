@@ -29,6 +29,12 @@ pub const MIN_FAST_BUDGET: f64 = 0.008;
 /// half the frame rate for twice the simulation speed — up to this.
 pub const MAX_FAST_BUDGET: f64 = 0.25;
 
+/// Most wall time the app steps before its first frame, s ([`Session::head_start`]).
+pub const HEAD_START: f64 = 0.6;
+/// The wall time one step of the head start takes before the picture is looked at
+/// again, s.
+const HEAD_START_STEP: f64 = 0.05;
+
 /// The wall time a racing frame steps, s, when the rest of a frame (drawing, painting,
 /// waiting for the display) takes `other` s: what keeps [`FAST_FRAME`], or as long as the
 /// rest when even that is out of reach (see [`MAX_FAST_BUDGET`]).
@@ -388,6 +394,34 @@ impl Session {
             self.window.sim_start = self.a.sim.time();
         }
         report
+    }
+
+    /// Runs the simulations ahead of the first frame, as fast as they go, until every
+    /// picture is ready or [`HEAD_START`] wall s have passed (`clock` gives wall time in s).
+    /// The page is still loading then (wasm compiled, the canvas not yet drawn), so no one
+    /// waits for it, and the first frame already shows the scene's flow, or comes closer
+    /// to it; where rendering is slow (a software-rendered page draws a few frames per
+    /// second) this saves most of the opening's racing frames. The time to picture counts
+    /// from here.
+    pub fn head_start(&mut self, clock: &dyn Fn() -> f64) {
+        let start = clock();
+        for w in std::iter::once(&mut self.a).chain(self.b.as_mut()) {
+            w.clock.follow(w.phase(), start);
+        }
+        while self.settings.running && self.racing() && clock() - start < HEAD_START {
+            let budget = (HEAD_START - (clock() - start)).min(HEAD_START_STEP);
+            let mut worlds: Vec<&mut dyn super::budget::Chunked> = vec![&mut self.a];
+            if let Some(b) = &mut self.b {
+                worlds.push(b);
+            }
+            let targets = vec![f64::INFINITY; worlds.len()];
+            self.stepper.step(&mut worlds, &targets, budget, clock);
+            self.refresh_measurements(true);
+            let now = clock();
+            for w in std::iter::once(&mut self.a).chain(self.b.as_mut()) {
+                w.clock.follow(w.phase(), now);
+            }
+        }
     }
 
     /// Whether the app races: some simulation has no ready picture yet (it settles or
