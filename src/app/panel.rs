@@ -9,7 +9,7 @@ use super::measure::DT_RANGE;
 use super::session::Session;
 use super::state::Layout;
 use grainbox_core::params::PARAM_KEYS;
-use grainbox_core::scenes;
+use grainbox_core::{Gravity, scenes};
 
 /// What the panel asks the app to do after this frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -203,19 +203,15 @@ fn parameters(ui: &mut Ui, session: &mut Session) {
     ui.heading("Parameters");
     let p = session.settings.params;
     slider(ui, session, "tilt", 0.0..=0.3, "tilt θ (rad)", false);
-    let g_note = if p.g_eff.is_some() {
-        " (g_eff set directly)"
-    } else {
-        ""
+    let gravity = match p.gravity {
+        Gravity::Tilt(theta) => format!(
+            "θ = {:.2}° · g_eff = {:.0} mm/s²",
+            theta.to_degrees(),
+            p.g_eff()
+        ),
+        Gravity::Fixed(g) => format!("g_eff = {g:.0} mm/s² (set directly)"),
     };
-    ui.label(
-        RichText::new(format!(
-            "θ = {:.2}° · g_eff = {:.0} mm/s²{g_note}",
-            p.tilt.to_degrees(),
-            p.gravity()
-        ))
-        .small(),
-    );
+    ui.label(RichText::new(gravity).small());
     slider(ui, session, "freq", 1.0..=100.0, "frequency f (Hz)", false);
     ui.label(
         RichText::new(format!(

@@ -156,7 +156,7 @@ pub fn show(ui: &mut Ui, session: &Session) {
                 if let Some(s) = w.measure.snapshot() {
                     let f = &s.fields;
                     p.line(Line::new(*name, PlotPoints::new(density_by_height(f))).color(*colour));
-                    if let Some((_, t, pts)) = barometric(f, w.sim.params().gravity()) {
+                    if let Some((_, t, pts)) = barometric(f, w.sim.params().g_eff()) {
                         let label = format!(
                             "{name}: ν0·exp(−g y/T̄), T̄/v0² = {:.3}",
                             t / f.v0_sq.max(1e-12)

@@ -521,6 +521,7 @@ fn unreachable_world(e: &ParamError) -> World {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use grainbox_core::Gravity;
     use std::cell::Cell;
 
     fn small() -> Settings {
@@ -565,7 +566,7 @@ mod tests {
         s.set("tilt", "0.08").expect("valid");
         s.set("alpha_w", "0.3").expect("valid");
         let b = s.b.as_ref().expect("B runs");
-        assert_eq!(b.sim.params().tilt, 0.08);
+        assert_eq!(b.sim.params().gravity, Gravity::Tilt(0.08));
         assert_eq!(b.sim.params().alpha_w, 1.0);
         assert!(s.set_ab(true, "alpha_w", "7").is_err());
         assert_eq!(s.settings.ab.value, "1", "a bad override changes nothing");

@@ -266,6 +266,45 @@ mod tests {
         assert_eq!(back, s);
     }
 
+    /// eframe's storage, in memory.
+    #[derive(Default)]
+    struct Memory(std::collections::HashMap<String, String>);
+
+    impl eframe::Storage for Memory {
+        fn get_string(&self, key: &str) -> Option<String> {
+            self.0.get(key).cloned()
+        }
+        fn set_string(&mut self, key: &str, value: String) {
+            self.0.insert(key.to_owned(), value);
+        }
+        fn remove_string(&mut self, key: &str) {
+            self.0.remove(key);
+        }
+        fn flush(&mut self) {}
+    }
+
+    /// What eframe saved (RON) before gravity was a [`grainbox_core::Gravity`] and the A/B
+    /// setting typed (commit 9a98c1a): g_eff set over a tilt, an A/B override of the tilt.
+    const SAVED_9A98C1A: &str = r#"(scene:"experiment",params:(n:321,lx:175.0,ly:600.0,tilt:0.07,g_eff:Some(1234.5),freq:45.0,amp:1.85,alpha:0.9,alpha_w:0.7,alpha_b:1.0,wall_angle:0.0,base:piston,top:wall,tc:1e-5,v_el:0.1,init_t:Some(5000.0),friction:0.0,friction_dt:0.001),seed:7,running:true,speed:(max:false,factor:1.0,budget_ms:8.0),overlays:(disks:true,cells:true,density:false,temperature:false),layout:single,ab:(on:true,key:"tilt",value:"0.1"),fields:(cell:10.0,window:0.0,dt:0.01,cut:0.1,plots:true),accuracy:(stderr:false,target:0.02),colour_by_speed:false,whole_box:false)"#;
+
+    #[test]
+    fn settings_saved_by_older_versions_load_with_their_meaning() {
+        let mut storage = Memory::default();
+        eframe::Storage::set_string(&mut storage, eframe::APP_KEY, SAVED_9A98C1A.to_owned());
+        let s: Settings = eframe::get_value(&storage, eframe::APP_KEY).expect("loads");
+        assert_eq!(s.seed, 7);
+        let p = s.params;
+        assert_eq!(p.gravity, grainbox_core::Gravity::Fixed(1234.5));
+        assert_eq!((p.n, p.init_t), (321, Some(5000.0)));
+        assert_eq!(p.base, grainbox_core::BaseModel::Piston);
+        let b = s.b_params().expect("on").expect("valid");
+        assert_eq!(b.gravity, grainbox_core::Gravity::Tilt(0.1));
+        // Saved again and loaded, nothing changes.
+        eframe::set_value(&mut storage, eframe::APP_KEY, &s);
+        let back: Settings = eframe::get_value(&storage, eframe::APP_KEY).expect("loads");
+        assert_eq!(back, s);
+    }
+
     #[test]
     fn b_overrides_one_key() {
         let mut s = Settings::default();

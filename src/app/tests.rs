@@ -12,6 +12,7 @@ use super::GrainboxApp;
 use super::maps::{MapKind, map_image};
 use super::state::Settings;
 use crate::palette::NO_DATA;
+use grainbox_core::Gravity;
 
 /// Settings of a small paused app (N = 200), for tests.
 pub(super) fn small_paused() -> Settings {
@@ -102,7 +103,7 @@ fn bad_url_values_are_shown_and_ignored() {
     h.get_by_label_contains("alpha_w=7");
     let app = h.state();
     let s = app.session();
-    assert_eq!(s.a.sim.params().tilt, 0.08);
+    assert_eq!(s.a.sim.params().gravity, Gravity::Tilt(0.08));
     assert_eq!(s.a.sim.params().alpha_w, 0.7);
 }
 

@@ -399,6 +399,7 @@ impl UrlFollower {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use grainbox_core::Gravity;
 
     fn ok(_: &SimParams, _: u64) -> Result<(), ParamError> {
         Ok(())
@@ -428,7 +429,7 @@ mod tests {
         let out = from("?scene=experiment&n=500&alpha_w=0.5&tilt=0.08");
         assert!(out.messages.is_empty(), "{:?}", out.messages);
         let p = out.settings.params;
-        assert_eq!((p.n, p.alpha_w, p.tilt), (500, 0.5, 0.08));
+        assert_eq!((p.n, p.alpha_w, p.gravity), (500, 0.5, Gravity::Tilt(0.08)));
         assert_eq!(out.settings.scene, "experiment");
     }
 
@@ -447,7 +448,11 @@ mod tests {
         let p = out.settings.params;
         assert_eq!(p.n, SimParams::default().n);
         assert_eq!(p.alpha_w, SimParams::default().alpha_w);
-        assert_eq!(p.tilt, 0.08, "the good value still applies");
+        assert_eq!(
+            p.gravity,
+            Gravity::Tilt(0.08),
+            "the good value still applies"
+        );
         let all = out.messages.join("\n");
         for needle in [
             "n=banana",

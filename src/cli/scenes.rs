@@ -15,7 +15,7 @@ pub fn print() {
         println!("  {}", pairs.join(" "));
         println!(
             "  (g_eff = {:.1} mm/s², v0 = {:.1} mm/s, Γ = {:.0}, layers = {:.2})",
-            p.gravity(),
+            p.g_eff(),
             p.v0(),
             p.gamma(),
             p.layers()

@@ -193,7 +193,7 @@ fn write_csv(path: &Path, rows: &[Row]) -> Result<(), CliError> {
             p.n,
             p.lx,
             p.ly,
-            p.gravity(),
+            p.g_eff(),
             p.v0_sq(),
             p.freq,
             p.alpha,
@@ -224,7 +224,7 @@ fn write_csv(path: &Path, rows: &[Row]) -> Result<(), CliError> {
 /// width_vs_v0sq.png: roll width (mm, ± jackknife error) against v0² (mm²/s²), one line
 /// per g_eff. Members without a significant roll are left out.
 fn plot_widths(path: &Path, rows: &[Row]) -> Result<(), CliError> {
-    let mut gs: Vec<f64> = rows.iter().map(|r| r.params.gravity()).collect();
+    let mut gs: Vec<f64> = rows.iter().map(|r| r.params.g_eff()).collect();
     gs.sort_by(f64::total_cmp);
     gs.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * b.abs().max(1.0));
     let series: Vec<Series> = gs
@@ -232,7 +232,7 @@ fn plot_widths(path: &Path, rows: &[Row]) -> Result<(), CliError> {
         .map(|&g| {
             let of_g: Vec<&Row> = rows
                 .iter()
-                .filter(|r| (r.params.gravity() - g).abs() < 1e-9 * g.abs().max(1.0))
+                .filter(|r| (r.params.g_eff() - g).abs() < 1e-9 * g.abs().max(1.0))
                 .filter(|r| r.conv.cell_width.is_finite())
                 .collect();
             Series {

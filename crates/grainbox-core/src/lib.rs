@@ -41,7 +41,9 @@ mod simulation;
 pub mod validate;
 
 pub use counters::EventCounters;
-pub use params::{BaseModel, ParamError, SimParams, TopModel};
+pub use params::{
+    BaseModel, Gravity, ParamError, ParamKey, ParamValue, Setting, SimParams, TopModel,
+};
 pub use scenes::Scene;
 pub use simulation::{Impulses, NoSampler, RunEnd, Sampler, Simulation};
 pub use validate::Validation;

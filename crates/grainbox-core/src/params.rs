@@ -1,6 +1,15 @@
-//! [`SimParams`]: every physical and numerical parameter of a run, as plain data.
+//! [`SimParams`]: every physical and numerical parameter of a run, as plain data, and
+//! [`SPECS`], the table of them (name, label, unit, kind, valid range, slider, doc) that
+//! every user reads: the command line, the URL, the JS hook, the app's panel, the A/B
+//! setting, saved settings ([`wire`]) and the blame of a refused change. Text becomes a
+//! typed [`ParamValue`] only at those edges ([`ParamKey::parse`], [`Setting::parse`]).
+
+mod gravity;
+mod wire;
 
 use serde::{Deserialize, Serialize};
+
+pub use gravity::Gravity;
 
 /// Earth's gravity, mm/s².
 pub const G_EARTH: f64 = 9810.0;
@@ -28,9 +37,9 @@ pub enum TopModel {
 }
 
 /// Every parameter of a simulation. Plain data; [`SimParams::validate`] says whether a
-/// value set is physically possible, [`SimParams::set`] changes one key from text.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+/// value set is physically possible, [`SimParams::set_value`] changes one key. Saved (serde)
+/// key by key through [`SPECS`]; older saves still load (see [`wire`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimParams {
     /// Number of disks (default: 1000).
     pub n: usize,
@@ -38,10 +47,9 @@ pub struct SimParams {
     pub lx: f64,
     /// Box height, mm (default: 600).
     pub ly: f64,
-    /// Tilt of the plane, rad; gives g_eff = (5/7)·9810·sin(tilt) (default: 0.05).
-    pub tilt: f64,
-    /// Effective gravity, mm/s²; when set it wins over `tilt` (default: unset).
-    pub g_eff: Option<f64>,
+    /// Where the effective gravity comes from: a plane tilted by θ rad (key `tilt`) or a
+    /// number in mm/s² (key `g_eff`) (default: a tilt of 0.05 rad, g_eff ≈ 350 mm/s²).
+    pub gravity: Gravity,
     /// Driving frequency, Hz (default: 45).
     pub freq: f64,
     /// Driving amplitude, mm (default: 1.85).
@@ -83,8 +91,7 @@ impl Default for SimParams {
             n: 1000,
             lx: 175.0,
             ly: 600.0,
-            tilt: 0.05,
-            g_eff: None,
+            gravity: Gravity::Tilt(0.05),
             freq: 45.0,
             amp: 1.85,
             alpha: 0.9,
@@ -138,9 +145,9 @@ pub enum ParamKey {
     Lx,
     /// [`SimParams::ly`].
     Ly,
-    /// [`SimParams::tilt`].
+    /// [`SimParams::gravity`] as [`Gravity::Tilt`].
     Tilt,
-    /// [`SimParams::g_eff`].
+    /// [`SimParams::gravity`] as [`Gravity::Fixed`].
     GEff,
     /// [`SimParams::freq`].
     Freq,
@@ -179,16 +186,48 @@ pub enum ParamKind {
     Number,
     /// A finite number, or `auto` (unset: derived, see the parameter's doc).
     Auto,
+    /// One of two keys that decide one quantity (gravity: `tilt` or `g_eff`), the other
+    /// being the key named here. A finite number selects this key; while the other key
+    /// decides, this one reads `auto`; setting it to `auto` hands the quantity, unchanged,
+    /// to the other key.
+    Either(ParamKey),
     /// One of these names.
     Choice(&'static [&'static str]),
 }
 
-/// One parameter: its names, unit, the values it may take and its slider.
+/// A parameter's slider in the app.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamSlider {
+    /// Its ends, in the parameter's unit.
+    pub range: (f64, f64),
+    /// Logarithmic (else linear).
+    pub log: bool,
+}
+
+impl ParamSlider {
+    const fn linear(lo: f64, hi: f64) -> Option<Self> {
+        Some(Self {
+            range: (lo, hi),
+            log: false,
+        })
+    }
+
+    const fn log(lo: f64, hi: f64) -> Option<Self> {
+        Some(Self {
+            range: (lo, hi),
+            log: true,
+        })
+    }
+}
+
+/// One parameter: its names, unit, the values it may take and its slider. Its default is
+/// [`SimParams::default`]'s value (whose doc explains the numbers).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ParamSpec {
     /// The key.
     pub key: ParamKey,
-    /// Its name on the command line, in URLs and the JS hook (e.g. `alpha_w`).
+    /// Its name on the command line, in URLs, the JS hook and saved settings (e.g.
+    /// `alpha_w`).
     pub name: &'static str,
     /// Its label in the app (e.g. `wall restitution α_w`).
     pub label: &'static str,
@@ -198,219 +237,217 @@ pub struct ParamSpec {
     pub kind: ParamKind,
     /// The range a number must lie in, inclusive (checked by [`SimParams::validate`]).
     pub valid: (f64, f64),
-    /// The app's slider: its range and whether it is logarithmic (None: no slider).
-    pub slider: Option<(f64, f64, bool)>,
+    /// The app's slider (None: no slider).
+    pub slider: Option<ParamSlider>,
+    /// Whether it changes the disks' room (the box, its walls, the base's band): when a
+    /// change leaves too little room for the disks, the error names this key, not `n`.
+    pub room: bool,
     /// What it is, in one line.
     pub doc: &'static str,
 }
 
-const fn spec(
-    key: ParamKey,
-    name: &'static str,
-    label: &'static str,
-    unit: &'static str,
-    kind: ParamKind,
-    valid: (f64, f64),
-    slider: Option<(f64, f64, bool)>,
-    doc: &'static str,
-) -> ParamSpec {
-    ParamSpec {
-        key,
-        name,
-        label,
-        unit,
-        kind,
-        valid,
-        slider,
-        doc,
+impl ParamSpec {
+    /// Its label with its unit, as the app shows it: `tilt θ (rad)`, `disks N`.
+    pub fn caption(&self) -> String {
+        if self.unit.is_empty() {
+            self.label.to_owned()
+        } else {
+            format!("{} ({})", self.label, self.unit)
+        }
     }
 }
 
-use ParamKind::{Auto, Choice, Count, Number};
+use ParamKind::{Auto, Choice, Count, Either, Number};
+
+/// What the rows of [`SPECS`] share unless they say otherwise.
+const ROW: ParamSpec = ParamSpec {
+    key: ParamKey::N,
+    name: "",
+    label: "",
+    unit: "",
+    kind: Number,
+    valid: (0.0, f64::MAX),
+    slider: None,
+    room: false,
+    doc: "",
+};
 
 /// The table of every parameter, in [`ParamKey`] order: the one place their names,
 /// units, ranges and sliders are written down.
 pub const SPECS: [ParamSpec; 18] = [
-    spec(
-        ParamKey::N,
-        "n",
-        "disks N",
-        "",
-        Count,
-        (1.0, 1e6),
-        Some((1.0, 10_000.0, true)),
-        "number of disks",
-    ),
-    spec(
-        ParamKey::Lx,
-        "lx",
-        "box width lx",
-        "mm",
-        Number,
-        (2.0, 1e6),
-        Some((10.0, 2000.0, true)),
-        "box width at the base",
-    ),
-    spec(
-        ParamKey::Ly,
-        "ly",
-        "box height ly",
-        "mm",
-        Number,
-        (2.0, 1e6),
-        Some((10.0, 2000.0, true)),
-        "box height",
-    ),
-    spec(
-        ParamKey::Tilt,
-        "tilt",
-        "tilt θ",
-        "rad",
-        Number,
-        (0.0, std::f64::consts::FRAC_PI_2),
-        Some((0.0, 0.3, false)),
-        "tilt of the plane: g_eff = (5/7)·9810·sin θ unless g_eff is set",
-    ),
-    spec(
-        ParamKey::GEff,
-        "g_eff",
-        "gravity g_eff",
-        "mm/s²",
-        Auto,
-        (0.0, 1e7),
-        None,
-        "effective gravity; auto: from the tilt",
-    ),
-    spec(
-        ParamKey::Freq,
-        "freq",
-        "frequency f",
-        "Hz",
-        Number,
-        (0.0, 1e5),
-        Some((1.0, 100.0, false)),
-        "driving frequency",
-    ),
-    spec(
-        ParamKey::Amp,
-        "amp",
-        "amplitude A",
-        "mm",
-        Number,
-        (0.0, 1e6),
-        Some((0.0, 10.0, false)),
-        "driving amplitude (at most ly/4)",
-    ),
-    spec(
-        ParamKey::Alpha,
-        "alpha",
-        "grain restitution α",
-        "",
-        Number,
-        (0.0, 1.0),
-        Some((0.0, 1.0, false)),
-        "disk-disk normal restitution",
-    ),
-    spec(
-        ParamKey::AlphaW,
-        "alpha_w",
-        "wall restitution α_w",
-        "",
-        Number,
-        (0.0, 1.0),
-        Some((0.0, 1.0, false)),
-        "disk-side-wall normal restitution",
-    ),
-    spec(
-        ParamKey::AlphaB,
-        "alpha_b",
-        "piston restitution α_b",
-        "",
-        Number,
-        (0.0, 1.0),
-        Some((0.0, 1.0, false)),
-        "disk-piston normal restitution (base = piston)",
-    ),
-    spec(
-        ParamKey::WallAngle,
-        "wall_angle",
-        "wall angle φ",
-        "°",
-        Number,
-        (-45.0, 45.0),
-        Some((-20.0, 20.0, false)),
-        "tilt of each side wall from the vertical, > 0 inward",
-    ),
-    spec(
-        ParamKey::Base,
-        "base",
-        "base",
-        "",
-        Choice(&["thermal", "piston", "elastic"]),
-        (0.0, 0.0),
-        None,
-        "how the base drives the gas",
-    ),
-    spec(
-        ParamKey::Top,
-        "top",
-        "top",
-        "",
-        Choice(&["wall", "open"]),
-        (0.0, 0.0),
-        None,
-        "what closes the box at ly",
-    ),
-    spec(
-        ParamKey::Tc,
-        "tc",
-        "collapse guard tc",
-        "s",
-        Number,
-        (0.0, f64::MAX),
-        None,
-        "TC-model time of the collapse guard",
-    ),
-    spec(
-        ParamKey::VEl,
-        "v_el",
-        "elastic threshold v_el",
-        "mm/s",
-        Number,
-        (0.0, f64::MAX),
-        None,
-        "impact speed below which contacts are elastic",
-    ),
-    spec(
-        ParamKey::InitT,
-        "init_t",
-        "initial temperature",
-        "mm²/s²",
-        Auto,
-        (0.0, f64::MAX),
-        None,
-        "temperature of the initial Maxwellian; auto: v0²",
-    ),
-    spec(
-        ParamKey::Friction,
-        "friction",
-        "friction γ",
-        "1/s",
-        Number,
-        (0.0, f64::MAX),
-        None,
-        "friction rate during flight",
-    ),
-    spec(
-        ParamKey::FrictionDt,
-        "friction_dt",
-        "friction step",
-        "s",
-        Number,
-        (f64::MIN_POSITIVE, f64::MAX),
-        None,
-        "time step of the friction ticker",
-    ),
+    ParamSpec {
+        key: ParamKey::N,
+        name: "n",
+        label: "disks N",
+        kind: Count,
+        valid: (1.0, 1e6),
+        slider: ParamSlider::log(1.0, 10_000.0),
+        doc: "number of disks",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::Lx,
+        name: "lx",
+        label: "box width lx",
+        unit: "mm",
+        valid: (2.0, 1e6),
+        slider: ParamSlider::log(10.0, 2000.0),
+        room: true,
+        doc: "box width at the base",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::Ly,
+        name: "ly",
+        label: "box height ly",
+        unit: "mm",
+        valid: (2.0, 1e6),
+        slider: ParamSlider::log(10.0, 2000.0),
+        room: true,
+        doc: "box height",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::Tilt,
+        name: "tilt",
+        label: "tilt θ",
+        unit: "rad",
+        kind: Either(ParamKey::GEff),
+        valid: (0.0, std::f64::consts::FRAC_PI_2),
+        slider: ParamSlider::linear(0.0, 0.3),
+        doc: "tilt of the plane, selects g_eff = (5/7)·9810·sin θ; auto while g_eff is set",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::GEff,
+        name: "g_eff",
+        label: "gravity g_eff",
+        unit: "mm/s²",
+        kind: Either(ParamKey::Tilt),
+        valid: (0.0, 1e7),
+        slider: ParamSlider::linear(0.0, 10_000.0),
+        doc: "effective gravity, set directly (selects it over the tilt); auto: from the tilt",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::Freq,
+        name: "freq",
+        label: "frequency f",
+        unit: "Hz",
+        valid: (0.0, 1e5),
+        slider: ParamSlider::linear(1.0, 100.0),
+        doc: "driving frequency",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::Amp,
+        name: "amp",
+        label: "amplitude A",
+        unit: "mm",
+        valid: (0.0, 1e6),
+        slider: ParamSlider::linear(0.0, 10.0),
+        room: true,
+        doc: "driving amplitude (at most ly/4)",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::Alpha,
+        name: "alpha",
+        label: "grain restitution α",
+        valid: (0.0, 1.0),
+        slider: ParamSlider::linear(0.0, 1.0),
+        doc: "disk-disk normal restitution",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::AlphaW,
+        name: "alpha_w",
+        label: "wall restitution α_w",
+        valid: (0.0, 1.0),
+        slider: ParamSlider::linear(0.0, 1.0),
+        doc: "disk-side-wall normal restitution",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::AlphaB,
+        name: "alpha_b",
+        label: "piston restitution α_b",
+        valid: (0.0, 1.0),
+        slider: ParamSlider::linear(0.0, 1.0),
+        doc: "disk-piston normal restitution (base = piston)",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::WallAngle,
+        name: "wall_angle",
+        label: "wall angle φ",
+        unit: "°",
+        valid: (-45.0, 45.0),
+        slider: ParamSlider::linear(-20.0, 20.0),
+        room: true,
+        doc: "tilt of each side wall from the vertical, > 0 inward",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::Base,
+        name: "base",
+        label: "base",
+        kind: Choice(&["thermal", "piston", "elastic"]),
+        room: true,
+        doc: "how the base drives the gas",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::Top,
+        name: "top",
+        label: "top",
+        kind: Choice(&["wall", "open"]),
+        room: true,
+        doc: "what closes the box at ly",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::Tc,
+        name: "tc",
+        label: "collapse guard tc",
+        unit: "s",
+        doc: "TC-model time of the collapse guard",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::VEl,
+        name: "v_el",
+        label: "elastic threshold v_el",
+        unit: "mm/s",
+        doc: "impact speed below which contacts are elastic",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::InitT,
+        name: "init_t",
+        label: "initial temperature",
+        unit: "mm²/s²",
+        kind: Auto,
+        doc: "temperature of the initial Maxwellian; auto: v0²",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::Friction,
+        name: "friction",
+        label: "friction γ",
+        unit: "1/s",
+        doc: "friction rate during flight",
+        ..ROW
+    },
+    ParamSpec {
+        key: ParamKey::FrictionDt,
+        name: "friction_dt",
+        label: "friction step",
+        unit: "s",
+        valid: (f64::MIN_POSITIVE, f64::MAX),
+        doc: "time step of the friction ticker",
+        ..ROW
+    },
 ];
 
 fn parse_f64(key: &str, value: &str) -> Result<f64, ParamError> {
@@ -467,6 +504,16 @@ impl ParamKey {
         SPECS.iter().find(|s| s.name == name).map(|s| s.key)
     }
 
+    /// The key called `name`, or an error that lists the known ones.
+    pub fn named(name: &str) -> Result<Self, ParamError> {
+        Self::from_name(name.trim()).ok_or_else(|| {
+            ParamError::new(
+                name,
+                format!("unknown key; known keys: {}", PARAM_KEYS.join(", ")),
+            )
+        })
+    }
+
     /// Parses `text` as a value of this key (the edge where text becomes a value).
     pub fn parse(self, text: &str) -> Result<ParamValue, ParamError> {
         let key = self.name();
@@ -477,7 +524,7 @@ impl ParamKey {
                 .map(ParamValue::Count)
                 .map_err(|_| ParamError::new(key, format!("'{text}' is not a whole number ≥ 0"))),
             Number => parse_f64(key, text).map(ParamValue::Number),
-            Auto => match text {
+            Auto | Either(_) => match text {
                 "" | "auto" | "none" => Ok(ParamValue::Auto),
                 v => parse_f64(key, v).map(ParamValue::Number),
             },
@@ -503,7 +550,8 @@ pub enum ParamValue {
     Count(usize),
     /// A number in the key's unit.
     Number(f64),
-    /// Unset: derived (`g_eff` from the tilt, `init_t` from v0²).
+    /// Unset: derived (`init_t` from v0²), or decided by the other key of an
+    /// [`ParamKind::Either`] pair (`g_eff` while the tilt decides).
     Auto,
     /// A base model.
     Base(BaseModel),
@@ -519,6 +567,30 @@ impl ParamValue {
             Self::Number(v) => Some(v),
             _ => None,
         }
+    }
+}
+
+impl From<f64> for ParamValue {
+    fn from(v: f64) -> Self {
+        Self::Number(v)
+    }
+}
+
+impl From<usize> for ParamValue {
+    fn from(n: usize) -> Self {
+        Self::Count(n)
+    }
+}
+
+impl From<BaseModel> for ParamValue {
+    fn from(b: BaseModel) -> Self {
+        Self::Base(b)
+    }
+}
+
+impl From<TopModel> for ParamValue {
+    fn from(t: TopModel) -> Self {
+        Self::Top(t)
     }
 }
 
@@ -538,11 +610,47 @@ impl std::fmt::Display for ParamValue {
     }
 }
 
+/// One key set to one value, typed: what `--set KEY=VALUE`, a URL pair and the JS hook's
+/// `set` become once their text is parsed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Setting {
+    /// The key.
+    pub key: ParamKey,
+    /// Its value (of the key's kind).
+    pub value: ParamValue,
+}
+
+impl Setting {
+    /// `key` set to `value`.
+    pub fn new(key: ParamKey, value: impl Into<ParamValue>) -> Self {
+        Self {
+            key,
+            value: value.into(),
+        }
+    }
+
+    /// Parses a key and its value from text (the edge: unknown keys and values that
+    /// are not of the key's kind are refused here, with the key named).
+    pub fn parse(key: &str, value: &str) -> Result<Self, ParamError> {
+        let key = ParamKey::named(key)?;
+        Ok(Self {
+            key,
+            value: key.parse(value)?,
+        })
+    }
+}
+
+impl std::fmt::Display for Setting {
+    /// `key=value`, as [`Setting::parse`] reads it back.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}={}", self.key.name(), self.value)
+    }
+}
+
 impl SimParams {
-    /// Effective gravity, mm/s²: `g_eff` if set, else (5/7)·9810·sin(tilt).
-    pub fn gravity(&self) -> f64 {
-        self.g_eff
-            .unwrap_or_else(|| 5.0 / 7.0 * G_EARTH * libm::sin(self.tilt))
+    /// Effective gravity, mm/s² (see [`Gravity::g_eff`]).
+    pub fn g_eff(&self) -> f64 {
+        self.gravity.g_eff()
     }
 
     /// Driving velocity scale squared, mm²/s²: v0² = (amp·2π·freq)²/2.
@@ -559,7 +667,7 @@ impl SimParams {
     /// Reduced peak acceleration of the driving, Γ = amp·(2π·freq)²/g_eff (∞ at g = 0).
     pub fn gamma(&self) -> f64 {
         let w = 2.0 * std::f64::consts::PI * self.freq;
-        self.amp * w * w / self.gravity()
+        self.amp * w * w / self.g_eff()
     }
 
     /// Temperature of the initial Maxwellian, mm²/s²: `init_t`, or v0² when unset.
@@ -572,15 +680,22 @@ impl SimParams {
         self.n as f64 / self.lx
     }
 
-    /// The value of `key`.
+    /// The value of `key`, as set (`auto` where it is derived or the other key of its
+    /// pair decides).
     pub fn value(&self, key: ParamKey) -> ParamValue {
         let opt = |v: Option<f64>| v.map_or(ParamValue::Auto, ParamValue::Number);
         match key {
             ParamKey::N => ParamValue::Count(self.n),
             ParamKey::Lx => ParamValue::Number(self.lx),
             ParamKey::Ly => ParamValue::Number(self.ly),
-            ParamKey::Tilt => ParamValue::Number(self.tilt),
-            ParamKey::GEff => opt(self.g_eff),
+            ParamKey::Tilt => match self.gravity {
+                Gravity::Tilt(theta) => ParamValue::Number(theta),
+                Gravity::Fixed(_) => ParamValue::Auto,
+            },
+            ParamKey::GEff => match self.gravity {
+                Gravity::Fixed(g) => ParamValue::Number(g),
+                Gravity::Tilt(_) => ParamValue::Auto,
+            },
             ParamKey::Freq => ParamValue::Number(self.freq),
             ParamKey::Amp => ParamValue::Number(self.amp),
             ParamKey::Alpha => ParamValue::Number(self.alpha),
@@ -597,8 +712,22 @@ impl SimParams {
         }
     }
 
-    /// Sets `key` to `value`; on error (a value of the wrong kind) `self` is unchanged.
-    /// Does not check the whole set: call [`SimParams::validate`] afterwards.
+    /// The number `key` stands for now, derived ones included: g_eff from the tilt, the
+    /// tilt that gives a fixed g_eff (`None` where no tilt does), init_t = v0². `None` for
+    /// the choices.
+    pub fn resolved(&self, key: ParamKey) -> Option<f64> {
+        match (key, self.value(key)) {
+            (ParamKey::Tilt, ParamValue::Auto) => Gravity::tilt_for(self.g_eff()),
+            (ParamKey::GEff, _) => Some(self.g_eff()),
+            (ParamKey::InitT, _) => Some(self.initial_temperature()),
+            (_, v) => v.number(),
+        }
+    }
+
+    /// Sets `key` to `value`; on error (a value of the wrong kind, or `g_eff = auto` for
+    /// a g_eff no tilt gives) `self` is unchanged. Nothing else changes: `tilt` and `g_eff`
+    /// select how gravity is given ([`Gravity`]). Does not check the whole set: call
+    /// [`SimParams::validate`] afterwards.
     pub fn set_value(&mut self, key: ParamKey, value: ParamValue) -> Result<(), ParamError> {
         let wrong = || ParamError::new(key.name(), format!("'{value}' is not a value of it"));
         let number = || match value {
@@ -617,10 +746,26 @@ impl SimParams {
             ParamKey::Lx => self.lx = number()?,
             ParamKey::Ly => self.ly = number()?,
             ParamKey::Tilt => {
-                self.tilt = number()?;
-                self.g_eff = None;
+                self.gravity = match auto()? {
+                    Some(theta) => Gravity::Tilt(theta),
+                    None => self.gravity.as_fixed(),
+                }
             }
-            ParamKey::GEff => self.g_eff = auto()?,
+            ParamKey::GEff => {
+                self.gravity = match auto()? {
+                    Some(g) => Gravity::Fixed(g),
+                    None => self.gravity.as_tilt().ok_or_else(|| {
+                        ParamError::new(
+                            key.name(),
+                            format!(
+                                "auto: no tilt gives {} mm/s² (at most {:.0}); set tilt instead",
+                                self.g_eff(),
+                                Gravity::MOST_TILTED
+                            ),
+                        )
+                    })?,
+                }
+            }
             ParamKey::Freq => self.freq = number()?,
             ParamKey::Amp => self.amp = number()?,
             ParamKey::Alpha => self.alpha = number()?,
@@ -644,17 +789,16 @@ impl SimParams {
         Ok(())
     }
 
-    /// Sets one key from its text value; on error `self` is unchanged. Does not check
-    /// the whole set: call [`SimParams::validate`] afterwards.
+    /// Applies `s` (see [`SimParams::set_value`]).
+    pub fn apply(&mut self, s: Setting) -> Result<(), ParamError> {
+        self.set_value(s.key, s.value)
+    }
+
+    /// Sets one key from its text value (the text edge, e.g. for scripted tests); on
+    /// error `self` is unchanged. Does not check the whole set: call
+    /// [`SimParams::validate`] afterwards.
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), ParamError> {
-        let k = ParamKey::from_name(key).ok_or_else(|| {
-            ParamError::new(
-                key,
-                format!("unknown key; known keys: {}", PARAM_KEYS.join(", ")),
-            )
-        })?;
-        let v = k.parse(value)?;
-        self.set_value(k, v)
+        self.apply(Setting::parse(key, value)?)
     }
 
     /// The value of `key` as text (the inverse of [`SimParams::set`]).
@@ -711,17 +855,17 @@ impl SimParams {
         Ok(())
     }
 
-    /// A JSON object of every key, resolved, plus the derived `g_eff_resolved` (mm/s²) and
-    /// `v0` (mm/s).
+    /// A JSON object of every key, resolved ([`SimParams::resolved`]: both `tilt` and
+    /// `g_eff` are numbers, whichever decides; `tilt` is null for a fixed g_eff no tilt
+    /// gives), plus the derived `v0` (mm/s) and `gamma`.
     pub fn resolved_json(&self) -> serde_json::Value {
         let mut map = serde_json::Map::new();
         for key in ParamKey::ALL {
-            let value = match (key, self.value(key)) {
-                (ParamKey::GEff, _) => serde_json::json!(self.gravity()),
-                (ParamKey::InitT, _) => serde_json::json!(self.initial_temperature()),
+            let value = match (self.resolved(key), self.value(key)) {
                 (_, ParamValue::Count(n)) => serde_json::json!(n),
-                (_, ParamValue::Number(v)) => serde_json::json!(v),
-                (_, v) => serde_json::json!(v.to_string()),
+                (Some(v), _) => serde_json::json!(v),
+                (None, ParamValue::Auto) => serde_json::Value::Null,
+                (None, v) => serde_json::json!(v.to_string()),
             };
             map.insert(key.name().to_owned(), value);
         }
@@ -740,7 +884,7 @@ mod tests {
         let p = SimParams::default();
         assert!((p.v0() - 370.0).abs() < 1.0, "v0 = {}", p.v0());
         assert!(p.validate().is_ok());
-        assert!((p.gravity() - 350.2).abs() < 0.5, "g = {}", p.gravity());
+        assert!((p.g_eff() - 350.2).abs() < 0.5, "g = {}", p.g_eff());
     }
 
     #[test]
@@ -771,6 +915,9 @@ mod tests {
                     spec.name
                 );
             }
+            if let Either(other) = spec.kind {
+                assert_eq!(other.spec().kind, Either(spec.key), "{} pairs", spec.name);
+            }
         }
         let mut p = SimParams::default();
         assert!(p.set_value(ParamKey::AlphaW, ParamValue::Count(1)).is_err());
@@ -780,12 +927,36 @@ mod tests {
     }
 
     #[test]
-    fn g_eff_wins_over_tilt_until_tilt_is_set_again() {
+    fn tilt_and_g_eff_each_select_their_way_and_change_nothing_else() {
         let mut p = SimParams::default();
         p.set("g_eff", "9810").expect("valid");
-        assert_eq!(p.gravity(), 9810.0);
+        assert_eq!(p.gravity, Gravity::Fixed(9810.0));
+        assert_eq!(
+            p.get("tilt").as_deref(),
+            Some("auto"),
+            "the other side reads auto"
+        );
+        assert_eq!(p.resolved(ParamKey::Tilt), None, "no tilt gives 9810 mm/s²");
+        assert!(p.set("g_eff", "auto").is_err(), "no tilt to hand it to");
+        let before = p;
         p.set("tilt", "0.1").expect("valid");
-        assert!((p.gravity() - 5.0 / 7.0 * 9810.0 * 0.1f64.sin()).abs() < 1e-9);
+        assert_eq!(p.gravity, Gravity::Tilt(0.1));
+        assert_eq!(p.get("g_eff").as_deref(), Some("auto"));
+        assert_eq!(
+            p,
+            SimParams {
+                gravity: Gravity::Tilt(0.1),
+                ..before
+            }
+        );
+        // `auto` hands gravity to the other key, unchanged.
+        let g = p.g_eff();
+        p.set("tilt", "auto").expect("valid");
+        assert_eq!(p.gravity, Gravity::Fixed(g));
+        p.set("g_eff", "auto").expect("a tilt gives it");
+        assert!((p.g_eff() - g).abs() < 1e-9);
+        assert!(matches!(p.gravity, Gravity::Tilt(_)));
+        assert!((p.resolved(ParamKey::Tilt).expect("a tilt") - 0.1).abs() < 1e-12);
     }
 
     /// A value of every key that is not its default, as [`SimParams::get`] writes it.
@@ -821,6 +992,8 @@ mod tests {
             assert_ne!(q, p, "{key} = {value} changed nothing");
             assert_eq!(q.get(key).as_deref(), Some(value), "{key}");
             assert!(q.validate().is_ok(), "{key} = {value}: {:?}", q.validate());
+            let s = Setting::parse(key, value).expect("valid text");
+            assert_eq!(Setting::parse(key, &s.value.to_string()), Ok(s), "{s}");
         }
         // Back from all of them to the defaults, key by key ("auto" for g_eff and init_t).
         let mut q = p;

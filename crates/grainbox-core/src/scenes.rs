@@ -2,7 +2,7 @@
 //! for the classroom. A scene is data; `v0-scan` also lists the members of its sweep.
 //! The benchmarks' parameter sets ([`paper_scene`], [`dense_elastic`]) live here too.
 
-use crate::params::{BaseModel, SimParams};
+use crate::params::{BaseModel, Gravity, SimParams};
 
 /// A named parameter set.
 #[derive(Clone, Debug, PartialEq)]
@@ -57,7 +57,7 @@ pub fn dense_elastic(n: usize, nu: f64) -> SimParams {
         n,
         lx: side,
         ly: side,
-        g_eff: Some(0.0),
+        gravity: Gravity::Fixed(0.0),
         alpha: 1.0,
         alpha_w: 1.0,
         base: BaseModel::Elastic,
@@ -80,7 +80,7 @@ pub fn all() -> Vec<Scene> {
     for &g in V0_SCAN_G {
         for &v0sq in V0_SCAN_V0SQ {
             let mut p = scan.params;
-            p.g_eff = Some(g);
+            p.gravity = Gravity::Fixed(g);
             // v0² = (A 2π f)²/2  ⇒  f = sqrt(2 v0²)/(2π A).
             p.freq = (2.0 * v0sq).sqrt() / (2.0 * std::f64::consts::PI * p.amp);
             scan.members.push((format!("g={g}_v0sq={v0sq}"), p));
@@ -178,7 +178,7 @@ mod tests {
         let dense = dense_elastic(1000, 0.5);
         let nu = dense.n as f64 * std::f64::consts::PI / 4.0 / (dense.lx * dense.ly);
         assert!((nu - 0.5).abs() < 1e-12, "ν = {nu}");
-        assert_eq!(dense.gravity(), 0.0);
+        assert_eq!(dense.g_eff(), 0.0);
         assert!(dense.validate().is_ok());
     }
 }

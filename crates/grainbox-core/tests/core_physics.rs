@@ -3,7 +3,7 @@
 mod common;
 
 use common::{Strips, box_gas};
-use grainbox_core::{BaseModel, SimParams, Simulation};
+use grainbox_core::{BaseModel, Gravity, SimParams, Simulation};
 
 /// Everything elastic, thermal base at T0 = v0², dilute: T = T0 everywhere and
 /// n(y) ∝ exp(−g y / T0).
@@ -16,7 +16,7 @@ fn equilibrium_is_isothermal_and_barometric() {
         n: 150,
         lx: 100.0,
         ly: 300.0,
-        g_eff: Some(100.0),
+        gravity: Gravity::Fixed(100.0),
         amp,
         freq,
         alpha: 1.0,
@@ -66,7 +66,7 @@ fn energy_is_conserved_to_round_off() {
         n: 500,
         lx: 60.0,
         ly: 100.0,
-        g_eff: Some(2000.0),
+        gravity: Gravity::Fixed(2000.0),
         alpha: 1.0,
         alpha_w: 1.0,
         base: BaseModel::Elastic,
@@ -193,7 +193,7 @@ fn base_minus_top_impulse_balances_the_weight() {
         n: 300,
         lx: 60.0,
         ly: 150.0,
-        g_eff: Some(2000.0),
+        gravity: Gravity::Fixed(2000.0),
         ..SimParams::default()
     };
     let mut sim = Simulation::new(p, 9).expect("valid");

@@ -1,7 +1,7 @@
 //! Same seed and same sequence of changes: bit-identical trajectories, natively and on
 //! wasm32 (this file also runs under `wasm-bindgen-test` in node; see scripts/test).
 
-use grainbox_core::{BaseModel, SimParams, Simulation};
+use grainbox_core::{BaseModel, Gravity, SimParams, Simulation};
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -13,7 +13,7 @@ fn scripted_run(seed: u64) -> u64 {
         n: 300,
         lx: 60.0,
         ly: 120.0,
-        g_eff: Some(1500.0),
+        gravity: Gravity::Fixed(1500.0),
         base: BaseModel::Piston,
         wall_angle: 5.0,
         ..SimParams::default()

@@ -5,7 +5,7 @@ mod common;
 
 use common::box_gas;
 use grainbox_core::effects::{Base, LocalKind};
-use grainbox_core::{BaseModel, SimParams, Simulation};
+use grainbox_core::{BaseModel, Gravity, SimParams, Simulation};
 
 /// A small gravity-held gas for the effect checks: 300 disks in a 60 × 200 mm box at
 /// g_eff = 1000 mm/s², thermal base at v0² ≈ 1.37e5 mm²/s².
@@ -14,7 +14,7 @@ fn small() -> SimParams {
         n: 300,
         lx: 60.0,
         ly: 200.0,
-        g_eff: Some(1000.0),
+        gravity: Gravity::Fixed(1000.0),
         ..SimParams::default()
     }
 }
@@ -284,7 +284,7 @@ fn tilted_walls_are_an_effect() {
 fn gravity_holds_the_gas_down() {
     let height = |g: f64| {
         let p = SimParams {
-            g_eff: Some(g),
+            gravity: Gravity::Fixed(g),
             alpha: 1.0,
             alpha_w: 1.0,
             ..small()

@@ -6,7 +6,7 @@ mod common;
 
 use common::{box_gas, run_checked};
 use grainbox_core::effects::LocalKind;
-use grainbox_core::{BaseModel, SimParams, Simulation};
+use grainbox_core::{BaseModel, Gravity, SimParams, Simulation};
 
 const EVENTS: u64 = 1_000_000;
 
@@ -18,7 +18,7 @@ fn dense_strongly_inelastic_gas() {
             n: 1500,
             lx: 60.0,
             ly: 120.0,
-            g_eff: Some(2000.0),
+            gravity: Gravity::Fixed(2000.0),
             alpha,
             ..SimParams::default()
         };
@@ -49,7 +49,7 @@ fn earth_gravity_dense_floor_layer() {
         n: 1500,
         lx: 100.0,
         ly: 200.0,
-        g_eff: Some(9810.0),
+        gravity: Gravity::Fixed(9810.0),
         freq: 20.0,
         ..SimParams::default()
     };
@@ -63,7 +63,7 @@ fn packing_fraction_point_seven() {
     let mut sim = Simulation::new(box_gas(2000, 0.7, 1.0, 1e4), 5).expect("fits");
     run_checked(&mut sim, EVENTS, 10);
     let mut p = box_gas(2000, 0.7, 0.5, 1e4);
-    p.g_eff = Some(1000.0);
+    p.gravity = Gravity::Fixed(1000.0);
     let mut sim = Simulation::new(p, 6).expect("fits");
     run_checked(&mut sim, EVENTS / 2, 5);
 }
@@ -75,7 +75,7 @@ fn simultaneous_and_grazing_collisions() {
     let p = SimParams {
         lx: 80.0,
         ly: 80.0,
-        g_eff: Some(0.0),
+        gravity: Gravity::Fixed(0.0),
         alpha: 0.8,
         alpha_w: 1.0,
         base: BaseModel::Elastic,
@@ -112,7 +112,7 @@ fn corners_of_tilted_walls() {
             n: 800,
             lx: 60.0,
             ly: 100.0,
-            g_eff: Some(5000.0),
+            gravity: Gravity::Fixed(5000.0),
             wall_angle: angle,
             alpha_w: 0.3,
             ..SimParams::default()
@@ -135,7 +135,7 @@ fn low_frequency_piston_with_resting_disks() {
         n: 300,
         lx: 40.0,
         ly: 60.0,
-        g_eff: Some(9810.0),
+        gravity: Gravity::Fixed(9810.0),
         base: BaseModel::Piston,
         freq: 2.0,
         amp: 1.0,

@@ -40,7 +40,7 @@ fn chi2(f: &Fields, value: &[f64], se: &[f64], expected: impl Fn(usize) -> f64) 
 fn equilibrium_is_uniform_barometric_and_still() {
     let mut sim = equilibrium(11, 40.0);
     let t0 = sim.params().v0_sq();
-    let g = sim.params().gravity();
+    let g = sim.params().g_eff();
     let mut sampler = FieldSampler::new(&sim, FieldConfig::default());
     run(&mut sim, &mut sampler, 120.0);
     let f = sampler.fields();

@@ -4,7 +4,7 @@
 //! trends that only the full ranges show
 //! (`cargo test --release -p grainbox-measure --test paper_trends -- --ignored --nocapture`).
 
-use grainbox_core::{SimParams, Simulation, scenes};
+use grainbox_core::{Gravity, SimParams, Simulation, scenes};
 use grainbox_measure::analysis::{Convection, SideFlow, convection};
 use grainbox_measure::fields::{FieldConfig, FieldSampler, Fields};
 
@@ -111,7 +111,7 @@ fn elastic_grains_with_dissipative_walls_still_convect() {
     // At the scene's g = 350 mm/s² the elastic gas is hot and dilute and the rolls are
     // weak (≈ 4 mm/s: see `long_elastic_grains`); at g = 1000 mm/s² they are strong.
     let p = SimParams {
-        g_eff: Some(1000.0),
+        gravity: Gravity::Fixed(1000.0),
         ..scene("elastic-grains")
     };
     let (_, c) = measure(p, 4, 15.0, 60.0);
@@ -162,7 +162,7 @@ fn gravity_scan(gs: &[f64], seed: u64, warmup: f64, time: f64) -> Vec<(f64, Conv
     gs.iter()
         .map(|&g| {
             let p = SimParams {
-                g_eff: Some(g),
+                gravity: Gravity::Fixed(g),
                 ..scene("experiment")
             };
             (g, measure(p, seed, warmup, time).1)

@@ -94,7 +94,7 @@ impl Effects {
         }
         locals.push(Local::Base(Base::new(p, piston_phase)));
         Self {
-            gravity: p.gravity(),
+            gravity: p.g_eff(),
             disk_disk: DiskDisk {
                 restitution: Restitution::new(p.alpha),
             },

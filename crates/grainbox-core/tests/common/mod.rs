@@ -1,7 +1,7 @@
 //! Helpers shared by the core's integration tests.
 #![allow(dead_code)]
 
-use grainbox_core::{BaseModel, NoSampler, RunEnd, Sampler, SimParams, Simulation};
+use grainbox_core::{BaseModel, Gravity, NoSampler, RunEnd, Sampler, SimParams, Simulation};
 
 /// Dense or dilute disks without gravity at packing fraction `nu` in a square box with
 /// elastic walls and an elastic floor.
@@ -11,7 +11,7 @@ pub fn box_gas(n: usize, nu: f64, alpha: f64, t0: f64) -> SimParams {
         n,
         lx: side,
         ly: side,
-        g_eff: Some(0.0),
+        gravity: Gravity::Fixed(0.0),
         alpha,
         alpha_w: 1.0,
         base: BaseModel::Elastic,
