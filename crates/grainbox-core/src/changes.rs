@@ -17,7 +17,7 @@
 use crate::disk::Disk;
 use crate::effects::{Base, Effects, PendingChange};
 use crate::geometry::{BoxGeometry, RADIUS, SIGMA};
-use crate::params::{ParamError, SimParams};
+use crate::params::{ParamError, ParamKey, SPECS, SimParams};
 use crate::placement::{lattice, placement_band};
 use crate::rng::SimRng;
 use crate::simulation::Simulation;
@@ -147,20 +147,15 @@ impl Simulation {
     }
 
     /// Names the changed key in a "does not fit" error: a smaller box is refused as a
-    /// bad `lx` (or `ly`, ...), not as a bad `n`.
+    /// bad `lx` (or another key that changes the disks' room,
+    /// [`crate::params::ParamSpec::room`]), not as a bad `n`.
     fn blame(&self, p: &SimParams, mut e: ParamError) -> ParamError {
-        if e.key == "n" && p.n == self.params.n {
-            let old = &self.params;
-            let changed = [
-                ("lx", p.lx != old.lx),
-                ("ly", p.ly != old.ly),
-                ("wall_angle", p.wall_angle != old.wall_angle),
-                ("amp", p.amp != old.amp),
-                ("base", p.base != old.base),
-                ("top", p.top != old.top),
-            ];
-            if let Some((key, _)) = changed.iter().find(|(_, c)| *c) {
-                e.key = (*key).to_owned();
+        if e.key == ParamKey::N.name() && p.n == self.params.n {
+            let changed = SPECS
+                .iter()
+                .find(|s| s.room && p.value(s.key) != self.params.value(s.key));
+            if let Some(s) = changed {
+                e.key = s.name.to_owned();
             }
         }
         e

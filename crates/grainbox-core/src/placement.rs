@@ -9,6 +9,8 @@ use crate::rng::SimRng;
 
 /// Gap kept between disks and from the walls at placement, mm.
 const MARGIN: f64 = 1e-6;
+/// Spacing of the tightest lattice, mm: one diameter and the margins.
+const TIGHT: f64 = 1.0 + 4.0 * MARGIN;
 
 /// Lowest and highest centre heights a disk may be placed at, mm.
 pub fn placement_band(p: &SimParams, geom: &BoxGeometry) -> (f64, f64) {
@@ -55,8 +57,41 @@ fn sites(p: &SimParams, geom: &BoxGeometry, a: f64, limit: usize, out: &mut Vec<
 /// The most disks the box holds on a tight lattice (a practical capacity).
 pub fn capacity(p: &SimParams, geom: &BoxGeometry) -> usize {
     let mut buf = Vec::new();
-    sites(p, geom, 1.0 + 4.0 * MARGIN, usize::MAX, &mut buf);
+    sites(p, geom, TIGHT, usize::MAX, &mut buf);
     buf.len()
+}
+
+/// Whether `n` disks fit on the tight lattice (leaves its first sites in `buf`); an error
+/// names `n` and says how many fit.
+fn room(
+    p: &SimParams,
+    geom: &BoxGeometry,
+    n: usize,
+    buf: &mut Vec<(f64, f64)>,
+) -> Result<(), ParamError> {
+    sites(p, geom, TIGHT, n, buf);
+    if buf.len() >= n {
+        return Ok(());
+    }
+    let cap = capacity(p, geom);
+    Err(ParamError::new(
+        "n",
+        format!(
+            "{n} disks do not fit in this {:.0} × {:.0} mm box: at most {cap} (packing \
+             fraction {:.2})",
+            p.lx,
+            p.ly,
+            cap as f64 * std::f64::consts::PI / 4.0 / geom.area()
+        ),
+    ))
+}
+
+/// Whether a simulation of `p` can start: `p` is valid and its `n` disks fit. Exactly
+/// what [`crate::Simulation::new`] checks, for any seed, without building anything (the
+/// seed only picks which sites are taken).
+pub fn check(p: &SimParams) -> Result<(), ParamError> {
+    p.validate()?;
+    room(p, &BoxGeometry::new(p), p.n, &mut Vec::new())
 }
 
 /// `n` disks on the widest lattice that has room for them, with Maxwellian velocities at
@@ -68,23 +103,9 @@ pub fn lattice(
     n: usize,
 ) -> Result<Vec<Disk>, ParamError> {
     let mut buf = Vec::new();
-    let tight = 1.0 + 4.0 * MARGIN;
-    sites(p, geom, tight, n, &mut buf);
-    if buf.len() < n {
-        let cap = capacity(p, geom);
-        return Err(ParamError::new(
-            "n",
-            format!(
-                "{n} disks do not fit in this {:.0} × {:.0} mm box: at most {cap} (packing \
-                 fraction {:.2})",
-                p.lx,
-                p.ly,
-                cap as f64 * std::f64::consts::PI / 4.0 / geom.area()
-            ),
-        ));
-    }
+    room(p, geom, n, &mut buf)?;
     // Widest spacing that still has n sites (bisection on the spacing).
-    let (mut lo, mut hi) = (tight, 2.0 * (p.lx + p.ly));
+    let (mut lo, mut hi) = (TIGHT, 2.0 * (p.lx + p.ly));
     for _ in 0..60 {
         let mid = 0.5 * (lo + hi);
         sites(p, geom, mid, n, &mut buf);
@@ -108,4 +129,32 @@ pub fn lattice(
             Disk::new(x, y, sd * a, sd * b, 0.0)
         })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Simulation;
+
+    #[test]
+    fn check_says_what_starting_a_simulation_would() {
+        let d = SimParams::default();
+        for p in [
+            d,
+            SimParams { n: 200_000, ..d },
+            SimParams { lx: 10.0, ..d },
+            SimParams { alpha: 1.5, ..d },
+            SimParams {
+                base: BaseModel::Piston,
+                amp: 10.0,
+                ly: 40.0,
+                n: 300,
+                ..d
+            },
+        ] {
+            let started = Simulation::new(p, 3).map(drop);
+            assert_eq!(check(&p), started, "{p:?}");
+        }
+        assert!(check(&SimParams { n: 200_000, ..d }).is_err_and(|e| e.key == "n"));
+    }
 }
