@@ -59,7 +59,11 @@ pub fn apply(session: &mut Session, key: &str, value: &str) -> Result<(), String
             session.set_seed(seed);
             Ok(())
         }
-        _ => session.set(key, value).map_err(|e| e.to_string()),
+        _ => {
+            // The text edge: parsed here, once, into a typed setting.
+            let s = grainbox_core::Setting::parse(key, value).map_err(|e| e.to_string())?;
+            session.set(s.key, s.value).map_err(|e| e.to_string())
+        }
     }
 }
 

@@ -2,14 +2,14 @@
 //! running simulation through [`Session::set`]), view and field settings with the
 //! accuracy presets, the standard-error toggle and the target error, export.
 
-use egui::{Color32, ComboBox, RichText, Slider, Ui};
+use egui::{Color32, ComboBox, RichText, Slider, SliderClamping, Ui};
 
 use super::accuracy::{Convergence, Estimate, Preset, TARGET_RANGE, estimate};
 use super::measure::DT_RANGE;
 use super::session::Session;
 use super::state::Layout;
-use grainbox_core::params::PARAM_KEYS;
-use grainbox_core::{Gravity, scenes};
+use grainbox_core::params::{PARAM_KEYS, ParamKind, ParamSlider};
+use grainbox_core::{BaseModel, Gravity, ParamKey, ParamValue, scenes};
 
 /// What the panel asks the app to do after this frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -162,39 +162,31 @@ fn notices(ui: &mut Ui, session: &mut Session) {
     }
 }
 
-/// The value of a numeric key.
-fn value(session: &Session, key: &str) -> f64 {
-    session
-        .settings
-        .params
-        .get(key)
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(0.0)
-}
-
-/// A live slider for `key`; returns whether it changed the simulation.
-fn slider(
-    ui: &mut Ui,
-    session: &mut Session,
-    key: &str,
-    range: std::ops::RangeInclusive<f64>,
-    text: &str,
-    log: bool,
-) -> bool {
-    let mut v = value(session, key);
-    let integer = key == "n";
-    let mut s = Slider::new(&mut v, range).text(text).logarithmic(log);
-    if integer {
+/// A live slider for `key`, as its row of the table describes it (range, caption,
+/// logarithmic, whole numbers for counts); returns whether it changed the simulation. It
+/// shows what the key stands for now, derived or not (the tilt that gives a fixed g_eff;
+/// a value beyond its ends as it is, not clamped), and only a move by the user sets it.
+fn slider(ui: &mut Ui, session: &mut Session, key: ParamKey) -> bool {
+    let spec = key.spec();
+    let Some(ParamSlider { range, log }) = spec.slider else {
+        return false;
+    };
+    let mut v = session.settings.params.resolved(key).unwrap_or(range.1);
+    let count = spec.kind == ParamKind::Count;
+    let mut s = Slider::new(&mut v, range.0..=range.1)
+        .text(spec.caption())
+        .logarithmic(log)
+        .clamping(SliderClamping::Edits);
+    if count {
         s = s.integer();
     }
-    let r = ui.add(s);
-    if r.changed() {
-        let text = if integer {
-            format!("{}", v.round().max(0.0) as u64)
+    if ui.add(s).changed() {
+        let value = if count {
+            ParamValue::Count(v.round().max(0.0) as usize)
         } else {
-            format!("{v}")
+            ParamValue::Number(v)
         };
-        return session.set(key, &text).is_ok();
+        return session.set(key, value).is_ok();
     }
     false
 }
@@ -202,17 +194,17 @@ fn slider(
 fn parameters(ui: &mut Ui, session: &mut Session) {
     ui.heading("Parameters");
     let p = session.settings.params;
-    slider(ui, session, "tilt", 0.0..=0.3, "tilt θ (rad)", false);
+    slider(ui, session, ParamKey::Tilt);
     let gravity = match p.gravity {
         Gravity::Tilt(theta) => format!(
             "θ = {:.2}° · g_eff = {:.0} mm/s²",
             theta.to_degrees(),
             p.g_eff()
         ),
-        Gravity::Fixed(g) => format!("g_eff = {g:.0} mm/s² (set directly)"),
+        Gravity::Fixed(g) => format!("g_eff = {g:.0} mm/s², set directly (a tilt takes over)"),
     };
     ui.label(RichText::new(gravity).small());
-    slider(ui, session, "freq", 1.0..=100.0, "frequency f (Hz)", false);
+    slider(ui, session, ParamKey::Freq);
     ui.label(
         RichText::new(format!(
             "v0 = {:.0} mm/s · Γ = A(2πf)²/g_eff = {:.1}",
@@ -221,61 +213,46 @@ fn parameters(ui: &mut Ui, session: &mut Session) {
         ))
         .small(),
     );
-    slider(ui, session, "n", 1.0..=10_000.0, "disks N", true);
+    slider(ui, session, ParamKey::N);
     ui.label(RichText::new(format!("{:.2} layers at rest", p.layers())).small());
-    slider(
-        ui,
-        session,
-        "alpha_w",
-        0.0..=1.0,
-        "wall restitution α_w",
-        false,
-    );
+    slider(ui, session, ParamKey::AlphaW);
 
     egui::CollapsingHeader::new("More parameters")
         .default_open(false)
         .show(ui, |ui| {
-            slider(
-                ui,
-                session,
-                "alpha",
-                0.0..=1.0,
-                "grain restitution α",
-                false,
-            );
-            slider(ui, session, "amp", 0.0..=10.0, "amplitude A (mm)", false);
-            slider(ui, session, "lx", 10.0..=2000.0, "box width lx (mm)", true);
-            slider(ui, session, "ly", 10.0..=2000.0, "box height ly (mm)", true);
-            slider(
-                ui,
-                session,
-                "wall_angle",
-                -20.0..=20.0,
-                "wall angle φ (°)",
-                false,
-            );
-            choice(ui, session, "base", &["thermal", "piston", "elastic"]);
-            if session.settings.params.base == grainbox_core::BaseModel::Piston {
-                slider(
-                    ui,
-                    session,
-                    "alpha_b",
-                    0.0..=1.0,
-                    "piston restitution α_b",
-                    false,
-                );
+            for key in [
+                ParamKey::GEff,
+                ParamKey::Alpha,
+                ParamKey::Amp,
+                ParamKey::Lx,
+                ParamKey::Ly,
+                ParamKey::WallAngle,
+            ] {
+                slider(ui, session, key);
             }
-            choice(ui, session, "top", &["wall", "open"]);
+            choice(ui, session, ParamKey::Base);
+            if session.settings.params.base == BaseModel::Piston {
+                slider(ui, session, ParamKey::AlphaB);
+            }
+            choice(ui, session, ParamKey::Top);
         });
 }
 
-fn choice(ui: &mut Ui, session: &mut Session, key: &str, options: &[&str]) {
-    let now = session.settings.params.get(key).unwrap_or_default();
+/// A row of buttons for a key with named values (`base`, `top`).
+fn choice(ui: &mut Ui, session: &mut Session, key: ParamKey) {
+    let spec = key.spec();
+    let ParamKind::Choice(options) = spec.kind else {
+        return;
+    };
+    let now = session.settings.params.value(key);
     ui.horizontal(|ui| {
-        ui.label(key);
-        for &o in options {
-            if ui.selectable_label(now == o, o).clicked() && now != o {
-                session.set(key, o).ok();
+        ui.label(spec.label);
+        for &name in options {
+            let Ok(value) = key.parse(name) else {
+                continue;
+            };
+            if ui.selectable_label(now == value, name).clicked() && now != value {
+                session.set(key, value).ok();
             }
         }
     });

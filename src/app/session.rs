@@ -6,7 +6,7 @@ use super::budget::{FrameReport, Stepper};
 use super::measure::Phase;
 use super::state::{Settings, scene_params};
 use super::world::World;
-use grainbox_core::{ParamError, SimParams};
+use grainbox_core::{ParamError, ParamKey, ParamValue, SimParams};
 
 /// How often [`Session::run_until_picture`] looks at the fields, simulated s.
 pub const PICTURE_CHECK: f64 = 0.5;
@@ -160,20 +160,18 @@ impl Session {
         s
     }
 
-    /// Changes one parameter of the running simulation, as a slider does (no restart).
-    /// On error nothing changes and the error is kept in [`Session::error`].
-    pub fn set(&mut self, key: &str, value: &str) -> Result<(), ParamError> {
+    /// Changes one parameter of the running simulation, as a slider does (no restart);
+    /// the simulation checks the new set, once. On error nothing changes and the error is
+    /// kept in [`Session::error`].
+    pub fn set(&mut self, key: ParamKey, value: impl Into<ParamValue>) -> Result<(), ParamError> {
         let mut next = self.settings.params;
-        let result = next
-            .set(key, value)
-            .and_then(|()| next.validate())
-            .and_then(|()| {
-                if next == self.settings.params {
-                    Ok(())
-                } else {
-                    self.a.set_params(next)
-                }
-            });
+        let result = next.set_value(key, value.into()).and_then(|()| {
+            if next == self.settings.params {
+                Ok(())
+            } else {
+                self.a.set_params(next)
+            }
+        });
         match result {
             Ok(()) => {
                 self.settings.params = next;
@@ -535,7 +533,7 @@ mod tests {
         let mut s = Session::new(small());
         s.a.sim.advance(0.05);
         let t = s.a.sim.time();
-        s.set("alpha_w", "0.5").expect("valid");
+        s.set(ParamKey::AlphaW, 0.5).expect("valid");
         assert_eq!(s.a.sim.params().alpha_w, 0.5);
         assert_eq!(s.settings.params.alpha_w, 0.5);
         assert_eq!(s.a.sim.time(), t, "no restart");
@@ -546,14 +544,14 @@ mod tests {
     fn a_refused_change_keeps_the_last_good_value() {
         let mut s = Session::new(small());
         let before = s.settings.params;
-        let e = s.set("alpha_w", "7").expect_err("outside [0, 1]");
+        let e = s.set(ParamKey::AlphaW, 7.0).expect_err("outside [0, 1]");
         assert_eq!(e.key, "alpha_w");
-        let e = s.set("n", "1000000").expect_err("does not fit");
+        let e = s.set(ParamKey::N, 1_000_000).expect_err("does not fit");
         assert_eq!(e.key, "n");
         assert_eq!(s.settings.params, before);
         assert_eq!(*s.a.sim.params(), before);
         assert!(s.error.is_some());
-        s.set("alpha_w", "0.6").expect("valid");
+        s.set(ParamKey::AlphaW, 0.6).expect("valid");
         assert!(s.error.is_none(), "a good change clears the error");
     }
 
@@ -563,8 +561,8 @@ mod tests {
         s.set_ab(true, "alpha_w", "1").expect("valid");
         let b = s.b.as_ref().expect("B runs");
         assert_eq!(b.sim.params().alpha_w, 1.0);
-        s.set("tilt", "0.08").expect("valid");
-        s.set("alpha_w", "0.3").expect("valid");
+        s.set(ParamKey::Tilt, 0.08).expect("valid");
+        s.set(ParamKey::AlphaW, 0.3).expect("valid");
         let b = s.b.as_ref().expect("B runs");
         assert_eq!(b.sim.params().gravity, Gravity::Tilt(0.08));
         assert_eq!(b.sim.params().alpha_w, 1.0);
@@ -617,7 +615,7 @@ mod tests {
         let mut s = Session::new(small());
         s.select_scene("elastic-walls");
         assert_eq!(s.a.sim.params().alpha_w, 1.0);
-        s.set("alpha_w", "0.4").expect("valid");
+        s.set(ParamKey::AlphaW, 0.4).expect("valid");
         s.reset_to_scene();
         assert_eq!(s.a.sim.params().alpha_w, 1.0);
         assert_eq!(s.a.sim.time(), 0.0);

@@ -12,7 +12,7 @@ use super::GrainboxApp;
 use super::maps::{MapKind, map_image};
 use super::state::Settings;
 use crate::palette::NO_DATA;
-use grainbox_core::Gravity;
+use grainbox_core::{Gravity, ParamKey};
 
 /// Settings of a small paused app (N = 200), for tests.
 pub(super) fn small_paused() -> Settings {
@@ -62,7 +62,10 @@ fn alpha_w_set_through_the_app_reaches_the_simulation() {
     let mut h = harness("", small_paused());
     h.run_steps(2);
     let t = h.state().session().a.sim.time();
-    h.state().session().set("alpha_w", "0.45").expect("valid");
+    h.state()
+        .session()
+        .set(ParamKey::AlphaW, 0.45)
+        .expect("valid");
     h.run_steps(2);
     let app = h.state();
     let s = app.session();
@@ -82,11 +85,30 @@ fn the_alpha_w_slider_changes_the_simulation() {
     assert!((alpha_w - 0.3).abs() < 1e-9, "α_w = {alpha_w}");
 }
 
+/// Sliders show values they cannot reach (the tilt of a fixed g_eff beyond the tilt
+/// slider, more disks than the N slider's end) without changing them; moving the tilt
+/// slider selects the tilt, explicitly.
+#[test]
+fn sliders_change_only_what_the_user_moves() {
+    let mut saved = small_paused();
+    saved.params.gravity = Gravity::Fixed(5000.0);
+    saved.params.n = 12_000;
+    let mut h = harness("", saved);
+    h.run_steps(3);
+    let p = h.state().session().settings.params;
+    assert_eq!((p.gravity, p.n), (Gravity::Fixed(5000.0), 12_000));
+    h.get_by_role_and_label(Role::Slider, "tilt θ (rad)")
+        .set_value_accesskit(0.1);
+    h.run_steps(2);
+    let p = h.state().session().settings.params;
+    assert_eq!((p.gravity, p.n), (Gravity::Tilt(0.1), 12_000));
+}
+
 #[test]
 fn a_refused_change_is_shown_and_the_slider_keeps_the_last_good_value() {
     let mut h = harness("", small_paused());
     h.run_steps(2);
-    assert!(h.state().session().set("n", "900000").is_err());
+    assert!(h.state().session().set(ParamKey::N, 900_000).is_err());
     h.run_steps(2);
     h.get_by_label_contains("! n:");
     assert_eq!(h.state().session().settings.params.n, 200);

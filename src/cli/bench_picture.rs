@@ -295,9 +295,9 @@ pub fn bench_picture(args: &PictureArgs) -> Result<(), CliError> {
         if let Some((k, v)) = case.change {
             // Open, let the picture converge untimed, then change as a slider would.
             session.run_until_picture(crate::snapshot::MAX_TIME);
-            session
-                .set(k, v)
-                .map_err(|e| CliError::BadInput(e.to_string()))?;
+            let bad = |e: grainbox_core::ParamError| CliError::BadInput(e.to_string());
+            let s = grainbox_core::Setting::parse(k, v).map_err(bad)?;
+            session.set(s.key, s.value).map_err(bad)?;
         }
         let mut app = GrainboxApp::with_session(session);
         let ctx = egui::Context::default();
