@@ -55,11 +55,6 @@ pub struct GrainboxApp {
     clock: Instant,
 }
 
-/// Whether the parameters can be laid out (used to check URL values).
-fn fits(p: &grainbox_core::SimParams, seed: u64) -> Result<(), grainbox_core::ParamError> {
-    grainbox_core::Simulation::new(*p, seed).map(drop)
-}
-
 impl GrainboxApp {
     /// Creates the app, restoring saved settings when there are any; on the web the
     /// URL's query string wins over them.
@@ -93,7 +88,7 @@ impl GrainboxApp {
     /// The app for `query` (see [`url::settings_from_query`]) over `saved` settings; bad
     /// values are listed in the panel.
     pub fn from_query(query: &str, saved: Settings) -> Self {
-        let outcome = url::settings_from_query(query, &saved, fits);
+        let outcome = url::settings_from_query(query, &saved);
         let mut session = Session::new(outcome.settings);
         session.notices.extend(outcome.messages);
         Self::with_session(session)

@@ -1,7 +1,8 @@
 //! The URL's query string ↔ [`Settings`], as pure functions (tested natively; the browser
 //! glue is in `web.rs`).
 //!
-//! Keys: `scene`, `seed`, every key of [`SimParams::set`], and the view's `overlays`
+//! Keys: `scene`, `seed`, every parameter of the table ([`grainbox_core::params::SPECS`]),
+//! and the view's `overlays`
 //! (`disks,cells,density,temperature` or `none`), `layout` (`single`, `three`), `speed`
 //! (a factor of real time or `max`), `paused` (`1`), `ab` (`key:value` or `off`), `cell`
 //! (map cell, mm), `window` (averaging window, s; 0 = cumulative), `fields_dt` (field
@@ -14,8 +15,8 @@
 use super::accuracy::{Preset, TARGET_RANGE};
 use super::measure::DT_RANGE;
 use super::state::{DEFAULT_SCENE, Layout, Overlays, Settings, scene_params};
-use grainbox_core::params::PARAM_KEYS;
-use grainbox_core::{ParamError, SimParams, scenes};
+use grainbox_core::params::{PARAM_KEYS, ParamKind};
+use grainbox_core::{ParamKey, ParamValue, Setting, SimParams, placement, scenes};
 
 /// What a query string asked for: the settings to start with, and a message per value
 /// that was ignored.
@@ -84,14 +85,10 @@ pub fn encode(text: &str) -> String {
 
 /// The settings a query string asks for. An empty query keeps `saved` (the persisted
 /// settings); any other query starts from its scene (default `experiment`) so that a
-/// link shows the same thing to everyone. `fits` is asked whether the final parameters
-/// can actually be laid out (e.g. `|p, seed| Simulation::new(*p, seed).map(drop)`); a
-/// refusal drops the key it names.
-pub fn settings_from_query(
-    query: &str,
-    saved: &Settings,
-    fits: impl Fn(&SimParams, u64) -> Result<(), ParamError>,
-) -> UrlOutcome {
+/// link shows the same thing to everyone. Each parameter value is parsed once, into a
+/// typed [`Setting`]; together they must make parameters a simulation can start with
+/// ([`placement::check`]: valid, and the disks fit): a refusal drops the key it names.
+pub fn settings_from_query(query: &str, saved: &Settings) -> UrlOutcome {
     let pairs = parse_query(query);
     if pairs.is_empty() {
         return UrlOutcome {
@@ -128,55 +125,56 @@ pub fn settings_from_query(
         }
     }
 
-    // Parameter keys, each parsed on its own.
-    let mut sets: Vec<(String, String)> = Vec::new();
+    // Parameter keys, each parsed once (the last of a key wins), with the text as given.
+    let mut sets: Vec<(Setting, &str)> = Vec::new();
     for (key, value) in &pairs {
-        if PARAM_KEYS.contains(&key.as_str()) {
-            let mut probe = SimParams::default();
-            match probe.set(key, value) {
-                Ok(()) => {
-                    sets.retain(|(k, _)| k != key);
-                    sets.push((key.clone(), value.clone()));
+        match ParamKey::from_name(key) {
+            Some(k) => match k.parse(value) {
+                Ok(v) => {
+                    sets.retain(|(s, _)| s.key != k);
+                    sets.push((Setting::new(k, v), value));
                 }
                 Err(e) => ignore(key, value, &e.message),
-            }
-        } else {
-            match apply_view_key(&mut s, key, value) {
-                Ok(()) => {}
-                Err(why) => ignore(key, value, &why),
+            },
+            None => {
+                if let Err(why) = apply_view_key(&mut s, key, value) {
+                    ignore(key, value, &why);
+                }
             }
         }
     }
 
-    // Together they must make a valid, placeable system: drop offenders one at a time.
+    // Together they must make parameters a simulation starts with: drop offenders one at
+    // a time (a setting that cannot apply, or the one the check names; a "does not fit"
+    // names `n`, so when `n` was not given, the last setting that changes the room).
     let base = s.params;
     loop {
         let mut p = base;
-        for (k, v) in &sets {
-            // Parsed once already: cannot fail.
-            p.set(k, v).ok();
-        }
-        let check = p.validate().and_then(|()| fits(&p, s.seed));
-        match check {
+        let check = sets
+            .iter()
+            .enumerate()
+            .try_for_each(|(i, (set, _))| p.apply(*set).map_err(|e| (Some(i), e)))
+            .and_then(|()| placement::check(&p).map_err(|e| (None, e)));
+        let (at, e) = match check {
             Ok(()) => {
                 s.params = p;
                 break;
             }
-            Err(e) => {
-                let at = sets
-                    .iter()
-                    .position(|(k, _)| *k == e.key)
-                    .unwrap_or(sets.len().saturating_sub(1));
-                if sets.is_empty() {
-                    // The scene itself does not fit (cannot happen for built-in scenes).
-                    messages.push(format!("URL: {e}"));
-                    s.params = SimParams::default();
-                    break;
-                }
-                let (k, v) = sets.remove(at);
-                ignore(&k, &v, &e.to_string());
-            }
+            Err(failed) => failed,
+        };
+        if sets.is_empty() {
+            // The scene itself cannot start (cannot happen for built-in scenes).
+            messages.push(format!("URL: {e}"));
+            s.params = SimParams::default();
+            break;
         }
+        let named = |f: &dyn Fn(&Setting) -> bool| sets.iter().rposition(|(s, _)| f(s));
+        let at = at
+            .or_else(|| named(&|s| s.key.name() == e.key))
+            .or_else(|| named(&|s| s.key.spec().room))
+            .unwrap_or(sets.len() - 1);
+        let (set, text) = sets.remove(at);
+        ignore(set.key.name(), text, &e.to_string());
     }
     UrlOutcome {
         settings: s,
@@ -302,12 +300,13 @@ pub fn query_from_settings(s: &Settings) -> String {
     let scene = scene_params(&s.scene)
         .or_else(|| scene_params(DEFAULT_SCENE))
         .unwrap_or_default();
-    for key in PARAM_KEYS {
-        let (now, was) = (s.params.get(key), scene.get(key));
-        if now != was
-            && let Some(v) = now
-        {
-            parts.push(format!("{key}={}", encode(&v)));
+    for key in ParamKey::ALL {
+        let (now, was) = (s.params.value(key), scene.value(key));
+        // Of `tilt` and `g_eff`, only the one that decides: the other reads `auto`.
+        let handed_over =
+            now == ParamValue::Auto && matches!(key.spec().kind, ParamKind::Either(_));
+        if now != was && !handed_over {
+            parts.push(format!("{}={}", key.name(), encode(&now.to_string())));
         }
     }
     let d = Settings::default();
@@ -401,12 +400,8 @@ mod tests {
     use super::*;
     use grainbox_core::Gravity;
 
-    fn ok(_: &SimParams, _: u64) -> Result<(), ParamError> {
-        Ok(())
-    }
-
     fn from(query: &str) -> UrlOutcome {
-        settings_from_query(query, &Settings::default(), ok)
+        settings_from_query(query, &Settings::default())
     }
 
     #[test]
@@ -480,17 +475,40 @@ mod tests {
 
     #[test]
     fn a_layout_refusal_drops_the_key_it_names() {
-        let fits = |p: &SimParams, _: u64| {
-            if p.n > 5000 {
-                Err(ParamError::new("n", "too many disks for the box"))
-            } else {
-                Ok(())
-            }
-        };
-        let out = settings_from_query("n=9000&alpha=0.5", &Settings::default(), fits);
+        let out = from("n=200000&alpha=0.5");
         assert_eq!(out.settings.params.n, 1000);
         assert_eq!(out.settings.params.alpha, 0.5);
-        assert!(out.messages[0].contains("too many disks"));
+        assert_eq!(out.messages.len(), 1, "{:?}", out.messages);
+        assert!(
+            out.messages[0].contains("ignored n=200000: n: 200000 disks do not fit"),
+            "{:?}",
+            out.messages
+        );
+        // A box too narrow for the scene's 2000 disks: the refusal is the box's, not n's.
+        let out = from("scene=width-720&lx=2&alpha=0.5");
+        assert_eq!(out.settings.params.lx, 720.0);
+        assert_eq!(out.settings.params.alpha, 0.5);
+        assert_eq!(out.messages.len(), 1, "{:?}", out.messages);
+        assert!(
+            out.messages[0].contains("ignored lx=2: n: 2000 disks do not fit"),
+            "{:?}",
+            out.messages
+        );
+    }
+
+    #[test]
+    fn tilt_and_g_eff_select_gravity_in_the_order_given() {
+        let out = from("g_eff=1500&tilt=0.08");
+        assert_eq!(out.settings.params.gravity, Gravity::Tilt(0.08));
+        let out = from("tilt=0.08&g_eff=1500");
+        assert!(out.messages.is_empty(), "{:?}", out.messages);
+        assert_eq!(out.settings.params.gravity, Gravity::Fixed(1500.0));
+        let q = query_from_settings(&out.settings);
+        assert!(q.ends_with("&g_eff=1500"), "only the key that decides: {q}");
+        // An older link's g_eff=auto ("from the tilt") still reads.
+        let out = from("tilt=0.1&g_eff=auto");
+        assert!(out.messages.is_empty(), "{:?}", out.messages);
+        assert_eq!(out.settings.params.gravity, Gravity::Tilt(0.1));
     }
 
     #[test]
@@ -499,8 +517,8 @@ mod tests {
             seed: 99,
             ..Settings::default()
         };
-        assert_eq!(settings_from_query("", &saved, ok).settings, saved);
-        assert_eq!(settings_from_query("?", &saved, ok).settings, saved);
+        assert_eq!(settings_from_query("", &saved).settings, saved);
+        assert_eq!(settings_from_query("?", &saved).settings, saved);
     }
 
     /// A value of `key` other than `scene`'s, as [`SimParams::get`] writes it.
