@@ -335,7 +335,7 @@ pub fn render(shot: &Shot, backend: Backend) -> Result<Rendered, String> {
             GrainboxApp::with_session(session),
         ),
         View::Panel => {
-            let ab = session.settings.ab.value.clone();
+            let ab = session.settings.ab.value.to_string();
             picture(
                 shot,
                 renderer,

@@ -96,7 +96,7 @@ impl GrainboxApp {
 
     /// The app around `session`.
     pub fn with_session(session: Session) -> Self {
-        let ab_value = session.settings.ab.value.clone();
+        let ab_value = session.settings.ab.value.to_string();
         Self {
             session: Rc::new(RefCell::new(session)),
             view: view::ViewCache::default(),

@@ -8,7 +8,7 @@ use super::accuracy::{Convergence, Estimate, Preset, TARGET_RANGE, estimate};
 use super::measure::DT_RANGE;
 use super::session::Session;
 use super::state::Layout;
-use grainbox_core::params::{PARAM_KEYS, ParamKind, ParamSlider};
+use grainbox_core::params::{ParamKind, ParamSlider};
 use grainbox_core::{BaseModel, Gravity, ParamKey, ParamValue, scenes};
 
 /// What the panel asks the app to do after this frame.
@@ -278,19 +278,18 @@ fn view(ui: &mut Ui, session: &mut Session, ab_value: &mut String) {
         ui.selectable_value(&mut s.layout, Layout::Single, "one box");
         ui.selectable_value(&mut s.layout, Layout::Three, "velocity | T | ν");
     });
-    let mut on = s.ab.on;
-    let mut key = s.ab.key.clone();
-    let mut value = s.ab.value.clone();
+    let (mut on, mut key) = (s.ab.on, s.ab.key);
+    let mut text = s.ab.value.to_string();
     ui.checkbox(&mut on, "A/B comparison")
         .on_hover_text("run a second simulation B with one parameter changed, side by side");
     ui.horizontal(|ui| {
         let label = ui.label("B has");
         ComboBox::from_id_salt("ab-key")
-            .selected_text(&key)
+            .selected_text(key.name())
             .width(80.0)
             .show_ui(ui, |ui| {
-                for k in PARAM_KEYS {
-                    ui.selectable_value(&mut key, k.to_owned(), k);
+                for k in ParamKey::ALL {
+                    ui.selectable_value(&mut key, k, k.name());
                 }
             })
             .response
@@ -301,13 +300,20 @@ fn view(ui: &mut Ui, session: &mut Session, ab_value: &mut String) {
             .labelled_by(label.id)
             .on_hover_text("B's value; Enter to apply");
         if r.lost_focus() {
-            value = ab_value.trim().to_owned();
+            text = ab_value.trim().to_owned();
         } else if !r.has_focus() {
-            ab_value.clone_from(&value);
+            ab_value.clone_from(&text);
         }
     });
-    if on != s.ab.on || key != s.ab.key || value != s.ab.value {
-        session.set_ab(on, &key, &value).ok();
+    let ab = s.ab;
+    if on != ab.on || key != ab.key || text != ab.value.to_string() {
+        // The text box is an edge: its text becomes a value of the key here.
+        match key.parse(&text) {
+            Ok(value) => {
+                session.set_ab(on, key, value).ok();
+            }
+            Err(e) => session.note_b(format!("B: {e}")),
+        }
     }
 }
 

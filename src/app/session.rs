@@ -4,7 +4,7 @@
 
 use super::budget::{FrameReport, Stepper};
 use super::measure::Phase;
-use super::state::{Settings, scene_params};
+use super::state::{AbConfig, Settings, scene_params};
 use super::world::World;
 use grainbox_core::{ParamError, ParamKey, ParamValue, SimParams};
 
@@ -228,23 +228,36 @@ impl Session {
 
     /// Turns A/B mode on or off, or changes B's override, and follows it. An override
     /// that B cannot run with is refused (a notice says why) and nothing changes.
-    pub fn set_ab(&mut self, on: bool, key: &str, value: &str) -> Result<(), String> {
+    pub fn set_ab(
+        &mut self,
+        on: bool,
+        key: ParamKey,
+        value: impl Into<ParamValue>,
+    ) -> Result<(), String> {
         let mut next = self.settings.clone();
-        next.ab.on = on;
-        next.ab.key = key.to_owned();
-        next.ab.value = value.to_owned();
+        next.ab = AbConfig {
+            on,
+            key,
+            value: value.into(),
+        };
         if let Some(Err(e)) = next.b_params() {
-            self.notices.retain(|n| !n.starts_with("B: "));
-            self.notices.push(e.clone());
+            self.note_b(e.clone());
             return Err(e);
         }
-        let ab = &mut self.settings.ab;
-        if ab.key != key || ab.value != value {
+        let ab = &self.settings.ab;
+        if (ab.key, ab.value) != (next.ab.key, next.ab.value) {
             self.b = None;
         }
         self.settings.ab = next.ab;
         self.sync_b();
         Ok(())
+    }
+
+    /// Shows `message` about B (e.g. "B: …" for an override that was refused), in place
+    /// of the last one.
+    pub fn note_b(&mut self, message: String) {
+        self.notices.retain(|n| !n.starts_with("B: "));
+        self.notices.push(message);
     }
 
     /// Makes B follow A's parameters (except the A/B key); drops B when A/B is off.
@@ -558,7 +571,7 @@ mod tests {
     #[test]
     fn b_follows_a_except_for_its_key() {
         let mut s = Session::new(small());
-        s.set_ab(true, "alpha_w", "1").expect("valid");
+        s.set_ab(true, ParamKey::AlphaW, 1.0).expect("valid");
         let b = s.b.as_ref().expect("B runs");
         assert_eq!(b.sim.params().alpha_w, 1.0);
         s.set(ParamKey::Tilt, 0.08).expect("valid");
@@ -566,10 +579,14 @@ mod tests {
         let b = s.b.as_ref().expect("B runs");
         assert_eq!(b.sim.params().gravity, Gravity::Tilt(0.08));
         assert_eq!(b.sim.params().alpha_w, 1.0);
-        assert!(s.set_ab(true, "alpha_w", "7").is_err());
-        assert_eq!(s.settings.ab.value, "1", "a bad override changes nothing");
+        assert!(s.set_ab(true, ParamKey::AlphaW, 7.0).is_err());
+        assert_eq!(
+            s.settings.ab.value,
+            ParamValue::Number(1.0),
+            "a bad override changes nothing"
+        );
         assert!(s.b.is_some());
-        s.set_ab(false, "alpha_w", "1").expect("off");
+        s.set_ab(false, ParamKey::AlphaW, 1.0).expect("off");
         assert!(s.b.is_none());
     }
 

@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 pub use super::accuracy::AccuracySettings;
-use grainbox_core::{SimParams, scenes};
+use grainbox_core::{ParamKey, ParamValue, Setting, SimParams, scenes};
 
 /// The scene a fresh app starts with.
 pub const DEFAULT_SCENE: &str = "experiment";
@@ -116,24 +116,65 @@ pub enum Layout {
     Three,
 }
 
-/// A/B comparison: a second simulation with the same parameters except one key.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+/// A/B comparison: a second simulation with the same parameters except one key. Saved
+/// as before it was typed (the key's name and the value as text, [`SavedAb`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(from = "SavedAb", into = "SavedAb")]
 pub struct AbConfig {
     /// Whether the second simulation runs.
     pub on: bool,
-    /// The key B overrides (one of [`grainbox_core::params::PARAM_KEYS`]).
-    pub key: String,
-    /// B's value for `key`, as text.
-    pub value: String,
+    /// The key B overrides.
+    pub key: ParamKey,
+    /// B's value for `key` (of the key's kind).
+    pub value: ParamValue,
 }
 
 impl Default for AbConfig {
+    /// Off; B would have elastic side walls (α_w = 1).
     fn default() -> Self {
         Self {
             on: false,
-            key: "alpha_w".to_owned(),
-            value: "1".to_owned(),
+            key: ParamKey::AlphaW,
+            value: ParamValue::Number(1.0),
+        }
+    }
+}
+
+/// The saved form of [`AbConfig`]: the key's name and the value as text. A saved pair
+/// that no longer parses loads as the default, off.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SavedAb {
+    on: bool,
+    key: String,
+    value: String,
+}
+
+impl Default for SavedAb {
+    fn default() -> Self {
+        AbConfig::default().into()
+    }
+}
+
+impl From<AbConfig> for SavedAb {
+    fn from(ab: AbConfig) -> Self {
+        Self {
+            on: ab.on,
+            key: ab.key.name().to_owned(),
+            value: ab.value.to_string(),
+        }
+    }
+}
+
+impl From<SavedAb> for AbConfig {
+    fn from(saved: SavedAb) -> Self {
+        match Setting::parse(&saved.key, &saved.value) {
+            Ok(s) => Self {
+                on: saved.on,
+                key: s.key,
+                value: s.value,
+            },
+            Err(_) => Self::default(),
         }
     }
 }
@@ -230,7 +271,7 @@ impl Settings {
         }
         let mut p = self.params;
         Some(
-            p.set(&self.ab.key, &self.ab.value)
+            p.set_value(self.ab.key, self.ab.value)
                 .and_then(|()| p.validate())
                 .map(|()| p)
                 .map_err(|e| format!("B: {e}")),
@@ -297,12 +338,27 @@ mod tests {
         assert_eq!(p.gravity, grainbox_core::Gravity::Fixed(1234.5));
         assert_eq!((p.n, p.init_t), (321, Some(5000.0)));
         assert_eq!(p.base, grainbox_core::BaseModel::Piston);
+        assert_eq!((s.ab.key, s.ab.value), (ParamKey::Tilt, ParamValue::Number(0.1)));
         let b = s.b_params().expect("on").expect("valid");
         assert_eq!(b.gravity, grainbox_core::Gravity::Tilt(0.1));
         // Saved again and loaded, nothing changes.
         eframe::set_value(&mut storage, eframe::APP_KEY, &s);
         let back: Settings = eframe::get_value(&storage, eframe::APP_KEY).expect("loads");
         assert_eq!(back, s);
+    }
+
+    #[test]
+    fn an_a_b_setting_saves_as_text_and_loads_typed() {
+        let ab: AbConfig =
+            serde_json::from_str(r#"{"on": true, "key": "base", "value": "piston"}"#)
+                .expect("loads");
+        assert_eq!(ab.value, ParamValue::Base(grainbox_core::BaseModel::Piston));
+        let text = serde_json::to_string(&ab).expect("saves");
+        assert_eq!(text, r#"{"on":true,"key":"base","value":"piston"}"#);
+        for gone in [r#"{"key": "warp"}"#, r#"{"on": true, "value": "x"}"#] {
+            let ab: AbConfig = serde_json::from_str(gone).expect("loads");
+            assert_eq!(ab, AbConfig::default(), "{gone}");
+        }
     }
 
     #[test]
@@ -313,7 +369,7 @@ mod tests {
         let b = s.b_params().expect("on").expect("valid");
         assert_eq!(b.alpha_w, 1.0);
         assert_eq!(b.n, s.params.n);
-        s.ab.value = "7".into();
+        s.ab.value = ParamValue::Number(7.0);
         assert!(s.b_params().expect("on").is_err());
     }
 }

@@ -222,12 +222,10 @@ fn apply_view_key(s: &mut Settings, key: &str, value: &str) -> Result<(), String
                 let (k, val) = v
                     .split_once(':')
                     .ok_or("use key:value, e.g. ab=alpha_w:1, or off")?;
-                SimParams::default()
-                    .set(k, val)
-                    .map_err(|e| e.to_string())?;
+                let set = Setting::parse(k, val).map_err(|e| e.to_string())?;
                 s.ab.on = true;
-                s.ab.key = k.to_owned();
-                s.ab.value = val.to_owned();
+                s.ab.key = set.key;
+                s.ab.value = set.value;
             }
         }
         "cell" => {
@@ -328,7 +326,8 @@ pub fn query_from_settings(s: &Settings) -> String {
         parts.push("box=whole".to_owned());
     }
     if s.ab.on {
-        parts.push(format!("ab={}:{}", encode(&s.ab.key), encode(&s.ab.value)));
+        let (key, value) = (s.ab.key.name(), s.ab.value.to_string());
+        parts.push(format!("ab={}:{}", encode(key), encode(&value)));
     }
     let knobs = |s: &Settings| {
         (
@@ -557,7 +556,7 @@ mod tests {
         s.speed.factor = 2.5;
         s.running = false;
         s.ab.on = true;
-        s.ab.value = "0.9".into();
+        s.ab.value = ParamValue::Number(0.9);
         s.fields.cell = 12.5;
         s.fields.window = 5.0;
         s.fields.dt = 0.004;

@@ -206,10 +206,9 @@ pub fn show(ui: &mut Ui, session: &Session, cache: &mut ViewCache) {
 fn pane_title(letter: &str, world: &World, session: &Session, pane: &Pane) -> String {
     let mut t = letter.to_owned();
     if session.b.is_some() {
-        let key = &session.settings.ab.key;
-        if let Some(v) = world.sim.params().get(key) {
-            t.push_str(&format!(" · {key}={v}"));
-        }
+        let key = session.settings.ab.key;
+        let v = world.sim.params().value(key);
+        t.push_str(&format!(" · {}={v}", key.name()));
     }
     if !pane.title.is_empty() {
         t.push_str(" · ");
