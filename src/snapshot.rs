@@ -22,7 +22,7 @@ use crate::GrainboxApp;
 use crate::app::session::Session;
 use crate::app::state::{Layout, Overlays, Settings};
 use crate::app::{panel, view};
-use grainbox_core::{SimParams, Simulation, scenes};
+use grainbox_core::{ParamKey, ParamValue, SimParams, Simulation, scenes};
 
 /// Most simulated time a snapshot runs for while waiting for its picture, s.
 pub const MAX_TIME: f64 = 300.0;
@@ -200,9 +200,11 @@ impl Shot {
         })
     }
 
-    /// The same snapshot with `key` set to `value` (any key of [`SimParams::set`]).
-    pub fn with(mut self, key: &str, value: &str) -> Result<Self, String> {
-        self.params.set(key, value).map_err(|e| e.to_string())?;
+    /// The same snapshot with `key` set to `value`, if the parameters stay valid.
+    pub fn with(mut self, key: ParamKey, value: impl Into<ParamValue>) -> Result<Self, String> {
+        self.params
+            .set_value(key, value.into())
+            .map_err(|e| e.to_string())?;
         self.params.validate().map_err(|e| e.to_string())?;
         Ok(self)
     }

@@ -270,6 +270,10 @@ fn command_line_writes_fields_maps_and_sweeps() {
         (vec!["--set", "grid=20"], "use --grid 20"),
         (vec!["--set", "alpha_w=abc"], "alpha_w"),
         (vec!["--set", "alpha_w=7"], "alpha_w"),
+        // An unknown key: the message lists the table's keys.
+        (vec!["--set", "warp=1"], "unknown key; known keys: n, lx, ly, tilt, g_eff"),
+        (vec!["--set", "base=wood"], "not one of thermal, piston, elastic"),
+        (vec!["--set", "alpha_w"], "expected KEY=VALUE"),
         (vec!["--scene", "nowhere"], "--scene"),
         (vec!["--warmup=-1"], "--warmup"),
         (vec!["--scene", "v0-scan", "--member", "99"], "--member"),
@@ -281,6 +285,10 @@ fn command_line_writes_fields_maps_and_sweeps() {
         let stderr = String::from_utf8_lossy(&run.stderr);
         assert_eq!(run.status.code(), Some(2), "{bad:?}: {stderr}");
         assert!(stderr.contains(names), "{bad:?}: {stderr}");
+        assert!(
+            !bad_dir.join("summary.json").exists(),
+            "{bad:?}: a refused run wrote output"
+        );
     }
     let run = grainbox(&["sweep", "--scene", "experiment", "--out", arg(&bad_dir)]);
     assert_eq!(run.status.code(), Some(2));

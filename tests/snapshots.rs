@@ -23,6 +23,7 @@ use common::{grainbox, out_dir};
 use egui_kittest::{SnapshotError, SnapshotOptions, try_image_snapshot_options};
 use grainbox::palette::NO_DATA;
 use grainbox::snapshot::{Backend, Rendered, Shot, View, render};
+use grainbox_core::{ParamKey, Setting};
 
 /// Per-pixel threshold of the comparison (weighted squared YIQ distance, egui_kittest's
 /// unit and default; anti-aliased pixels are not counted). Measured
@@ -145,15 +146,17 @@ fn panel_light() {
 /// every backend, and requires it to fail the baseline by more than [`MAX_FAILED_PIXELS`]
 /// pixels. Compared against a copy of the baseline, so that nothing is written next to
 /// the real one.
-fn must_fail(name: &str, (scene, view): (&str, View), key: &str, value: &str) {
+fn must_fail(name: &str, (scene, view): (&str, View), change: Setting) {
     if updating() {
         eprintln!("UPDATE_SNAPSHOTS is set: skipped (it would rewrite the copy)");
         return;
     }
-    let changed = shot(scene, view).with(key, value).expect("valid");
-    let what = format!("{key} = {value}");
+    let changed = shot(scene, view)
+        .with(change.key, change.value)
+        .expect("valid");
+    let what = change.to_string();
     let baseline = baselines().join(format!("{name}.png"));
-    let dir = out_dir(&format!("must-fail-{key}"));
+    let dir = out_dir(&format!("must-fail-{}", change.key.name()));
     std::fs::copy(&baseline, dir.join(format!("{name}.png")))
         .unwrap_or_else(|e| panic!("no baseline {}: {e}", baseline.display()));
     let _gpu = GPU.lock().unwrap_or_else(|e| e.into_inner());
@@ -188,14 +191,22 @@ fn must_fail(name: &str, (scene, view): (&str, View), key: &str, value: &str) {
 #[test]
 fn a_changed_alpha_w_fails_the_snapshot() {
     let temperature = ("experiment", View::Temperature);
-    must_fail("view_temperature", temperature, "alpha_w", "1");
+    must_fail(
+        "view_temperature",
+        temperature,
+        Setting::new(ParamKey::AlphaW, 1.0),
+    );
 }
 
 /// One changed digit fails: N = 1001 instead of 1000 changes the panel's readout
 /// "1000 disks N" by one glyph (and moves the slider's handle by less than a pixel).
 #[test]
 fn one_changed_digit_in_the_panel_fails_the_snapshot() {
-    must_fail("panel_dark", ("experiment", View::Panel), "n", "1001");
+    must_fail(
+        "panel_dark",
+        ("experiment", View::Panel),
+        Setting::new(ParamKey::N, 1001),
+    );
 }
 
 /// The largest per-pixel difference between `image` and the baseline `dir/name.png`, in
@@ -265,7 +276,7 @@ fn backend_differences() {
         }
     }
     let digit = shot("experiment", View::Panel)
-        .with("n", "1001")
+        .with(ParamKey::N, 1001)
         .expect("valid");
     for backend in BACKENDS {
         let r = render_on(&digit, backend, "panel_dark");
@@ -387,7 +398,7 @@ fn the_snapshot_command_writes_the_png_it_is_asked_for() {
     assert_eq!((image.width(), image.height()), (320, 240));
     // The picture is the one the flags ask for: the library's rendering of that shot.
     let mut asked = shot("experiment", View::Density)
-        .with("n", "400")
+        .with(ParamKey::N, 400)
         .expect("valid");
     asked.size = [320, 240];
     let library = render_on(&asked, Backend::Auto, "density.png");
@@ -455,9 +466,9 @@ fn views_and_backends_are_named_as_the_command_line_takes_them() {
     }
     assert_eq!(View::from_name("sideways"), None);
     let s = shot("experiment", View::Density)
-        .with("alpha_w", "0.5")
+        .with(ParamKey::AlphaW, 0.5)
         .expect("valid");
     assert_eq!(s.params.alpha_w, 0.5);
-    assert!(shot("experiment", View::App).with("alpha_w", "7").is_err());
+    assert!(shot("experiment", View::App).with(ParamKey::AlphaW, 7.0).is_err());
     assert!(Shot::new("nowhere", View::App).is_err());
 }

@@ -5,6 +5,8 @@
 use clap::Args;
 
 use super::CliError;
+use grainbox_core::params::PARAM_KEYS;
+pub use grainbox_core::Setting;
 use grainbox_core::{Scene, SimParams};
 use grainbox_measure::fields::{DEFAULT_CELL, DEFAULT_DT, FieldConfig};
 
@@ -64,20 +66,17 @@ pub fn sweep_scenes() -> String {
         .join(", ")
 }
 
-/// One `--set KEY=VALUE`: a known key and a value it can take (whether the whole set of
-/// parameters is possible is checked once all are applied).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Setting {
-    /// The parameter's key (e.g. `alpha_w`).
-    pub key: String,
-    /// Its value, as typed.
-    pub value: String,
-}
-
-/// Parses `KEY=VALUE` for `--set`.
+/// Parses one `--set KEY=VALUE` through the parameter table (the command line is an
+/// edge: text becomes a typed [`Setting`] here, once). An unknown key, or a value the key
+/// cannot take, is refused by clap with exit code 2 and a message that lists the known
+/// keys or the values the key takes. Whether the whole set of parameters is possible is
+/// checked once all are applied ([`apply`]).
 pub fn setting(text: &str) -> Result<Setting, String> {
     let Some((key, value)) = text.split_once('=') else {
-        return Err("expected KEY=VALUE (e.g. --set alpha_w=0.5)".to_owned());
+        return Err(format!(
+            "expected KEY=VALUE (e.g. --set alpha_w=0.5); known keys: {}",
+            PARAM_KEYS.join(", ")
+        ));
     };
     let key = key.trim();
     if key == "grid" {
@@ -87,21 +86,15 @@ pub fn setting(text: &str) -> Result<Setting, String> {
             value.trim()
         ));
     }
-    SimParams::default()
-        .set(key, value)
-        .map_err(|e| e.to_string())?;
-    Ok(Setting {
-        key: key.to_owned(),
-        value: value.to_owned(),
-    })
+    Setting::parse(key, value).map_err(|e| e.to_string())
 }
 
 /// Applies `sets` to `params`, in order, and validates the result.
 pub fn apply(mut params: SimParams, sets: &[Setting]) -> Result<SimParams, CliError> {
     for s in sets {
         params
-            .set(&s.key, &s.value)
-            .map_err(|e| CliError::BadInput(format!("--set {}={}: {e}", s.key, s.value)))?;
+            .apply(*s)
+            .map_err(|e| CliError::BadInput(format!("--set {s}: {e}")))?;
     }
     params
         .validate()
@@ -175,12 +168,13 @@ mod tests {
         assert!(scene("nowhere").is_err_and(|e| e.contains("experiment")));
         assert!(sweep_scene("experiment").is_err_and(|e| e.contains("v0-scan")));
         assert_eq!(
-            setting("alpha_w=0.5").map(|s| s.key),
-            Ok("alpha_w".to_owned())
+            setting("alpha_w=0.5"),
+            Ok(Setting::new(grainbox_core::ParamKey::AlphaW, 0.5))
         );
         assert!(setting("alpha_w").is_err());
-        assert!(setting("warp=1").is_err());
-        assert!(setting("alpha_w=abc").is_err());
+        assert!(setting("warp=1").is_err_and(|e| e.contains("alpha_w, alpha_b")));
+        assert!(setting("alpha_w=abc").is_err_and(|e| e.contains("not a number")));
+        assert!(setting("base=wood").is_err_and(|e| e.contains("thermal, piston, elastic")));
         assert!(setting("grid=20").is_err_and(|e| e.contains("--grid 20")));
     }
 

@@ -32,7 +32,7 @@ use clap::Args;
 use super::CliError;
 use super::args::{self, Setting, apply};
 use super::plot::{Chart, Series, loglog};
-use grainbox_core::{Scene, SimParams, Simulation};
+use grainbox_core::{BaseModel, ParamKey, ParamValue, Scene, SimParams, Simulation};
 use grainbox_measure::analysis::convection;
 use grainbox_measure::compare::{MapError, map_error, reference_noise};
 use grainbox_measure::fields::{FieldConfig, FieldSampler, Fields};
@@ -125,9 +125,15 @@ struct Row {
 pub const HEADER: &str = "knob,value,wall_time_s,error,error_density,error_temperature,\
 error_velocity,intensity_error,coverage,sim_time_s,reference";
 
-fn set(mut p: SimParams, key: &str, value: &str) -> Result<SimParams, CliError> {
-    p.set(key, value)
-        .map_err(|e| CliError::BadInput(format!("{key}={value}: {e}")))?;
+/// `p` with `key` set to `value`.
+fn set(
+    mut p: SimParams,
+    key: ParamKey,
+    value: impl Into<ParamValue>,
+) -> Result<SimParams, CliError> {
+    let s = Setting::new(key, value);
+    p.apply(s)
+        .map_err(|e| CliError::BadInput(format!("{s}: {e}")))?;
     Ok(p)
 }
 
@@ -155,7 +161,7 @@ pub fn bench_accuracy(args: &AccuracyArgs) -> Result<(), CliError> {
         time: AVERAGING * scale,
         field: default_field,
     };
-    let exact = set(set(scene, "tc", "0")?, "v_el", "0")?;
+    let exact = set(set(scene, ParamKey::Tc, 0.0)?, ParamKey::VEl, 0.0)?;
     let reference = |params: SimParams, time: f64| Setup {
         params,
         seed: args.seed.wrapping_add(1000),
@@ -174,13 +180,13 @@ pub fn bench_accuracy(args: &AccuracyArgs) -> Result<(), CliError> {
     let main_ref = run(&reference(exact, REFERENCE))?;
     say("reference", &main_ref);
     let friction_exact = set(
-        set(exact, "friction", &FRICTION.to_string())?,
-        "friction_dt",
-        "1e-3",
+        set(exact, ParamKey::Friction, FRICTION)?,
+        ParamKey::FrictionDt,
+        1e-3,
     )?;
     let friction_ref = run(&reference(friction_exact, FRICTION_TIMES.1))?;
     say("friction reference", &friction_ref);
-    let piston_ref = run(&reference(set(exact, "base", "piston")?, PISTON_REFERENCE))?;
+    let piston_ref = run(&reference(set(exact, ParamKey::Base, BaseModel::Piston)?, PISTON_REFERENCE))?;
     say("piston reference", &piston_ref);
 
     let mut cases: Vec<(&'static str, String, Setup, &'static str)> = Vec::new();
@@ -205,18 +211,18 @@ pub fn bench_accuracy(args: &AccuracyArgs) -> Result<(), CliError> {
         };
         cases.push(("grid_mm", fmt(cell), Setup { field, ..base }, "main"));
     }
-    for tc in ["1e-5", "1e-4", "1e-3"] {
-        let params = set(scene, "tc", tc)?;
-        cases.push(("tc_s", tc.into(), Setup { params, ..base }, "main"));
+    for tc in [1e-5, 1e-4, 1e-3] {
+        let params = set(scene, ParamKey::Tc, tc)?;
+        cases.push(("tc_s", format!("{tc:e}"), Setup { params, ..base }, "main"));
     }
-    for v in ["0.1", "10", "50"] {
-        let params = set(scene, "v_el", v)?;
-        cases.push(("v_el_mm_s", v.into(), Setup { params, ..base }, "main"));
+    for v in [0.1, 10.0, 50.0] {
+        let params = set(scene, ParamKey::VEl, v)?;
+        cases.push(("v_el_mm_s", v.to_string(), Setup { params, ..base }, "main"));
     }
-    for dt in ["0.03", "0.01", "0.003"] {
+    for dt in [0.03, 0.01, 0.003] {
         let params = set(
-            set(scene, "friction", &FRICTION.to_string())?,
-            "friction_dt",
+            set(scene, ParamKey::Friction, FRICTION)?,
+            ParamKey::FrictionDt,
             dt,
         )?;
         let s = Setup {
@@ -224,11 +230,12 @@ pub fn bench_accuracy(args: &AccuracyArgs) -> Result<(), CliError> {
             time: FRICTION_TIMES.0 * scale,
             ..base
         };
-        cases.push(("friction_dt_s", dt.into(), s, "friction"));
+        cases.push(("friction_dt_s", dt.to_string(), s, "friction"));
     }
-    for b in ["thermal", "piston"] {
-        let params = set(scene, "base", b)?;
-        cases.push(("base", b.into(), Setup { params, ..base }, "piston"));
+    for b in [BaseModel::Thermal, BaseModel::Piston] {
+        let params = set(scene, ParamKey::Base, b)?;
+        let name = ParamValue::Base(b).to_string();
+        cases.push(("base", name, Setup { params, ..base }, "piston"));
     }
 
     let mut rows = Vec::new();
@@ -365,7 +372,7 @@ fn markdown(
         if args.sets.is_empty() {
             String::new()
         } else {
-            let sets: Vec<String> = args.sets.iter().map(|s| format!("{}={}", s.key, s.value)).collect();
+            let sets: Vec<String> = args.sets.iter().map(ToString::to_string).collect();
             format!(" ({})", sets.join(", "))
         },
         args.seed,

@@ -37,7 +37,9 @@ use clap::Args;
 use super::CliError;
 use super::args;
 use grainbox_core::scenes::paper_scene;
-use grainbox_core::{BaseModel, NoSampler, Sampler, SimParams, Simulation};
+use grainbox_core::{
+    BaseModel, NoSampler, ParamKey, ParamValue, Sampler, Setting, SimParams, Simulation,
+};
 use grainbox_measure::fields::{FieldConfig, FieldSampler};
 
 /// Flags of `grainbox bench effects`.
@@ -64,74 +66,113 @@ pub struct EffectsArgs {
     pub only: Vec<String>,
 }
 
+/// One knob of a row: a parameter of the table set to a value, or the field sampler.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Knob {
+    /// A parameter (see [`grainbox_core::params::SPECS`]).
+    Set(Setting),
+    /// The field sampler runs (written `sample=fields`).
+    Sample,
+}
+
+impl std::fmt::Display for Knob {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Set(s) => write!(f, "{s}"),
+            Self::Sample => write!(f, "sample=fields"),
+        }
+    }
+}
+
+/// `key` set to the number `v`.
+const fn num(key: ParamKey, v: f64) -> Knob {
+    Knob::Set(Setting {
+        key,
+        value: ParamValue::Number(v),
+    })
+}
+
+/// `base` set to `b`.
+const fn base(b: BaseModel) -> Knob {
+    Knob::Set(Setting {
+        key: ParamKey::Base,
+        value: ParamValue::Base(b),
+    })
+}
+
 /// One effect of the table: its name, what switches it off and what switches it on, as
-/// `key=value` settings on top of the bare engine (`sample` = the field sampler).
+/// knobs on top of the bare engine.
 pub struct EffectCase {
     /// Name, as in `Effects::active()` where it has one.
     pub name: &'static str,
-    /// Settings of the `off` row.
-    pub off: &'static [&'static str],
-    /// Settings of the `on` row.
-    pub on: &'static [&'static str],
+    /// Knobs of the `off` row.
+    pub off: &'static [Knob],
+    /// Knobs of the `on` row.
+    pub on: &'static [Knob],
 }
 
-/// The field sampler's pseudo-setting in [`EffectCase`] lists.
-const SAMPLE: &str = "sample=fields";
+use ParamKey::{Alpha, AlphaB, AlphaW, Friction, FrictionDt, GEff, Tc, VEl, WallAngle};
 
 /// Every effect the benchmark switches, in table order.
 pub const EFFECTS: &[EffectCase] = &[
     EffectCase {
         name: "gravity",
-        off: &["g_eff=0"],
+        off: &[num(GEff, 0.0)],
         on: &[],
     },
     EffectCase {
         name: "disk-disk-inelasticity",
-        off: &["alpha=1"],
-        on: &["alpha=0.9"],
+        off: &[num(Alpha, 1.0)],
+        on: &[num(Alpha, 0.9)],
     },
     EffectCase {
         name: "side-wall-inelasticity",
-        off: &["alpha_w=1"],
-        on: &["alpha_w=0.7"],
+        off: &[num(AlphaW, 1.0)],
+        on: &[num(AlphaW, 0.7)],
     },
     EffectCase {
         name: "tilted-walls",
-        off: &["wall_angle=0"],
-        on: &["wall_angle=12"],
+        off: &[num(WallAngle, 0.0)],
+        on: &[num(WallAngle, 12.0)],
     },
     EffectCase {
         name: "piston-base",
-        off: &["base=thermal"],
-        on: &["base=piston", "alpha_b=0.9"],
+        off: &[base(BaseModel::Thermal)],
+        on: &[base(BaseModel::Piston), num(AlphaB, 0.9)],
     },
     EffectCase {
         name: "collapse-guards",
-        off: &["tc=0", "v_el=0"],
-        on: &["tc=1e-5", "v_el=0.1"],
+        off: &[num(Tc, 0.0), num(VEl, 0.0)],
+        on: &[num(Tc, 1e-5), num(VEl, 0.1)],
     },
     EffectCase {
         name: "friction",
-        off: &["friction=0", "friction_dt=1e-4"],
-        on: &["friction=1", "friction_dt=1e-3"],
+        off: &[num(Friction, 0.0), num(FrictionDt, 1e-4)],
+        on: &[num(Friction, 1.0), num(FrictionDt, 1e-3)],
     },
     EffectCase {
         name: "field-sampling",
         off: &[],
-        on: &[SAMPLE],
+        on: &[Knob::Sample],
     },
 ];
 
 /// The paper scene's own effects, all on: the last rows, with the thermal base and with
 /// the piston.
-const PAPER: &[&str] = &["alpha=0.9", "alpha_w=0.7", "tc=1e-5", "v_el=0.1", SAMPLE];
-const PAPER_PISTON: &[&str] = &[
-    "alpha=0.9",
-    "alpha_w=0.7",
-    "tc=1e-5",
-    "v_el=0.1",
-    "base=piston",
-    SAMPLE,
+const PAPER: &[Knob] = &[
+    num(Alpha, 0.9),
+    num(AlphaW, 0.7),
+    num(Tc, 1e-5),
+    num(VEl, 0.1),
+    Knob::Sample,
+];
+const PAPER_PISTON: &[Knob] = &[
+    num(Alpha, 0.9),
+    num(AlphaW, 0.7),
+    num(Tc, 1e-5),
+    num(VEl, 0.1),
+    base(BaseModel::Piston),
+    Knob::Sample,
 ];
 
 /// The bare engine of the benchmark with `n` disks (see the module doc).
@@ -153,7 +194,7 @@ pub fn bare(n: usize) -> SimParams {
 struct Config {
     effect: &'static str,
     state: &'static str,
-    settings: Vec<&'static str>,
+    knobs: &'static [Knob],
     sim: Simulation,
     sample: bool,
     /// Per repeat: (sim s per wall s, events per wall s, events per sim s).
@@ -163,26 +204,25 @@ struct Config {
 fn build(
     effect: &'static str,
     state: &'static str,
-    settings: &[&'static str],
+    knobs: &'static [Knob],
     args: &EffectsArgs,
 ) -> Result<Config, CliError> {
     let mut p = bare(args.n);
     let mut sample = false;
-    for s in settings {
-        if *s == SAMPLE {
-            sample = true;
-            continue;
+    for knob in knobs {
+        match knob {
+            Knob::Sample => sample = true,
+            Knob::Set(s) => p
+                .apply(*s)
+                .map_err(|e| CliError::BadInput(format!("{effect} {state}: {e}")))?,
         }
-        let (k, v) = s.split_once('=').unwrap_or((s, ""));
-        p.set(k, v)
-            .map_err(|e| CliError::BadInput(format!("{effect} {state}: {e}")))?;
     }
     let mut sim = Simulation::new(p, 1).map_err(|e| CliError::BadInput(format!("--n: {e}")))?;
     sim.advance(args.warmup);
     Ok(Config {
         effect,
         state,
-        settings: settings.to_vec(),
+        knobs,
         sim,
         sample,
         results: Vec::new(),
@@ -240,7 +280,8 @@ pub fn bench_effects(args: &EffectsArgs) -> Result<(), CliError> {
     std::fs::create_dir_all(&args.out)
         .map_err(|e| CliError::Io(format!("cannot create {}: {e}", args.out.display())))?;
     let clock = Instant::now();
-    let mut rows: Vec<(&'static str, &'static str, &[&'static str])> = vec![("none", "bare", &[])];
+    let mut rows: Vec<(&'static str, &'static str, &'static [Knob])> =
+        vec![("none", "bare", &[])];
     for e in EFFECTS {
         rows.push((e.name, "off", e.off));
         rows.push((e.name, "on", e.on));
@@ -251,9 +292,9 @@ pub fn bench_effects(args: &EffectsArgs) -> Result<(), CliError> {
         args.only.is_empty() || args.only.iter().any(|o| *o == format!("{effect},{state}"))
     };
     let mut configs = Vec::new();
-    for (effect, state, settings) in rows {
+    for (effect, state, knobs) in rows {
         if wanted(effect, state) {
-            configs.push(build(effect, state, settings, args)?);
+            configs.push(build(effect, state, knobs, args)?);
         }
     }
     if configs.is_empty() {
@@ -300,7 +341,11 @@ pub fn bench_effects(args: &EffectsArgs) -> Result<(), CliError> {
             ev_sim,
             ratio,
             c.results.len(),
-            c.settings.join(" ")
+            c.knobs
+                .iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join(" ")
         )?;
         println!(
             "{:<24} {:<5} {:>12.2} {:>7.0}% {:>10.3} {:>10.0} {:>7.2}×",

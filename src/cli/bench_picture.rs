@@ -29,7 +29,7 @@ use crate::app::reference::Reference;
 use crate::app::session::Session;
 use crate::app::speed::core_speed;
 use crate::app::state::{Settings, scene_params};
-use grainbox_core::{SimParams, Simulation};
+use grainbox_core::{ParamKey, ParamValue, Setting, SimParams, Simulation};
 use grainbox_measure::analysis::convection;
 use grainbox_measure::fields::FieldConfig;
 use grainbox_measure::picture::velocity_correlation;
@@ -76,11 +76,19 @@ enum Criterion {
 /// One case of the table.
 struct Case {
     name: &'static str,
-    /// Parameters to open with (key, value) over the experiment scene.
-    open: &'static [(&'static str, &'static str)],
+    /// Parameters to open with over the experiment scene.
+    open: &'static [Setting],
     /// The change made once the opening picture is ready (none: time the opening).
-    change: Option<(&'static str, &'static str)>,
+    change: Option<Setting>,
     criterion: Criterion,
+}
+
+/// `key` set to the number `v`.
+const fn number(key: ParamKey, v: f64) -> Setting {
+    Setting {
+        key,
+        value: ParamValue::Number(v),
+    }
 }
 
 const CASES: [Case; 4] = [
@@ -93,19 +101,19 @@ const CASES: [Case; 4] = [
     Case {
         name: "alpha_w 0.7 -> 1.0",
         open: &[],
-        change: Some(("alpha_w", "1")),
+        change: Some(number(ParamKey::AlphaW, 1.0)),
         criterion: Criterion::Intensity,
     },
     Case {
         name: "alpha_w 1.0 -> 0.7",
-        open: &[("alpha_w", "1")],
-        change: Some(("alpha_w", "0.7")),
+        open: &[number(ParamKey::AlphaW, 1.0)],
+        change: Some(number(ParamKey::AlphaW, 0.7)),
         criterion: Criterion::Correlation,
     },
     Case {
         name: "tilt 0.05 -> 0.12",
         open: &[],
-        change: Some(("tilt", "0.12")),
+        change: Some(number(ParamKey::Tilt, 0.12)),
         criterion: Criterion::Correlation,
     },
 ];
@@ -114,16 +122,16 @@ impl Case {
     /// The parameters the picture converges to (after the change).
     fn final_params(&self) -> Result<SimParams, CliError> {
         let mut p = self.open_params()?;
-        if let Some((k, v)) = self.change {
-            p.set(k, v).map_err(|e| CliError::BadInput(e.to_string()))?;
+        if let Some(s) = self.change {
+            p.apply(s).map_err(|e| CliError::BadInput(e.to_string()))?;
         }
         Ok(p)
     }
 
     fn open_params(&self) -> Result<SimParams, CliError> {
         let mut p = scene_params("experiment").unwrap_or_default();
-        for (k, v) in self.open {
-            p.set(k, v).map_err(|e| CliError::BadInput(e.to_string()))?;
+        for s in self.open {
+            p.apply(*s).map_err(|e| CliError::BadInput(e.to_string()))?;
         }
         Ok(p)
     }
@@ -292,12 +300,12 @@ pub fn bench_picture(args: &PictureArgs) -> Result<(), CliError> {
             ..Settings::default()
         };
         let mut session = Session::new(settings);
-        if let Some((k, v)) = case.change {
+        if let Some(s) = case.change {
             // Open, let the picture converge untimed, then change as a slider would.
             session.run_until_picture(crate::snapshot::MAX_TIME);
-            let bad = |e: grainbox_core::ParamError| CliError::BadInput(e.to_string());
-            let s = grainbox_core::Setting::parse(k, v).map_err(bad)?;
-            session.set(s.key, s.value).map_err(bad)?;
+            session
+                .set(s.key, s.value)
+                .map_err(|e| CliError::BadInput(e.to_string()))?;
         }
         let mut app = GrainboxApp::with_session(session);
         let ctx = egui::Context::default();

@@ -1,6 +1,6 @@
 //! `grainbox scenes`: the built-in scenes and their parameters.
 
-use grainbox_core::params::PARAM_KEYS;
+use grainbox_core::ParamKey;
 
 /// Prints every scene with its description and parameters.
 pub fn print() {
@@ -8,9 +8,9 @@ pub fn print() {
         println!("{}", scene.name);
         println!("  {}", scene.description);
         let p = &scene.params;
-        let pairs: Vec<String> = PARAM_KEYS
-            .iter()
-            .filter_map(|k| p.get(k).map(|v| format!("{k}={v}")))
+        let pairs: Vec<String> = ParamKey::ALL
+            .into_iter()
+            .map(|k| format!("{}={}", k.name(), p.value(k)))
             .collect();
         println!("  {}", pairs.join(" "));
         println!(

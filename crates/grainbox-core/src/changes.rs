@@ -17,7 +17,7 @@
 use crate::disk::Disk;
 use crate::effects::{Base, Effects, PendingChange};
 use crate::geometry::{BoxGeometry, RADIUS, SIGMA};
-use crate::params::{ParamError, ParamKey, SPECS, SimParams};
+use crate::params::{ParamError, ParamKey, ParamValue, SPECS, SimParams};
 use crate::placement::{lattice, placement_band};
 use crate::rng::SimRng;
 use crate::simulation::Simulation;
@@ -112,10 +112,11 @@ fn scatter(
 }
 
 impl Simulation {
-    /// Sets one parameter from text while running (`key` as in `grainbox run --set`).
-    pub fn set(&mut self, key: &str, value: &str) -> Result<(), ParamError> {
+    /// Sets one parameter while running (on top of a change still waiting, if any); on
+    /// error nothing changes. Text becomes a value at the edges ([`crate::Setting::parse`]).
+    pub fn set(&mut self, key: ParamKey, value: impl Into<ParamValue>) -> Result<(), ParamError> {
         let mut p = self.pending_change.map_or(self.params, |c| c.params);
-        p.set(key, value)?;
+        p.set_value(key, value.into())?;
         self.set_params(p)
     }
 
@@ -150,7 +151,7 @@ impl Simulation {
     /// bad `lx` (or another key that changes the disks' room,
     /// [`crate::params::ParamSpec::room`]), not as a bad `n`.
     fn blame(&self, p: &SimParams, mut e: ParamError) -> ParamError {
-        if e.key == ParamKey::N.name() && p.n == self.params.n {
+        if e.param() == Some(ParamKey::N) && p.n == self.params.n {
             let changed = SPECS
                 .iter()
                 .find(|s| s.room && p.value(s.key) != self.params.value(s.key));

@@ -127,12 +127,22 @@ impl std::fmt::Display for ParamError {
 impl std::error::Error for ParamError {}
 
 impl ParamError {
-    /// A new error for `key`.
+    /// A new error for the key called `key` (which may be unknown: text from an edge).
     pub fn new(key: &str, message: impl Into<String>) -> Self {
         Self {
             key: key.to_owned(),
             message: message.into(),
         }
+    }
+
+    /// A new error for `key`.
+    pub fn of(key: ParamKey, message: impl Into<String>) -> Self {
+        Self::new(key.name(), message)
+    }
+
+    /// The key it names, if it is one of the table's.
+    pub fn param(&self) -> Option<ParamKey> {
+        ParamKey::from_name(&self.key)
     }
 }
 
@@ -247,6 +257,11 @@ pub struct ParamSpec {
 }
 
 impl ParamSpec {
+    /// Its default: [`SimParams::default`]'s value of it.
+    pub fn default_value(&self) -> ParamValue {
+        SimParams::default().value(self.key)
+    }
+
     /// Its label with its unit, as the app shows it: `tilt θ (rad)`, `disks N`.
     pub fn caption(&self) -> String {
         if self.unit.is_empty() {
@@ -729,7 +744,7 @@ impl SimParams {
     /// select how gravity is given ([`Gravity`]). Does not check the whole set: call
     /// [`SimParams::validate`] afterwards.
     pub fn set_value(&mut self, key: ParamKey, value: ParamValue) -> Result<(), ParamError> {
-        let wrong = || ParamError::new(key.name(), format!("'{value}' is not a value of it"));
+        let wrong = || ParamError::of(key, format!("'{value}' is not a value of it"));
         let number = || match value {
             ParamValue::Number(v) if v.is_finite() => Ok(v),
             _ => Err(wrong()),
@@ -755,8 +770,8 @@ impl SimParams {
                 self.gravity = match auto()? {
                     Some(g) => Gravity::Fixed(g),
                     None => self.gravity.as_tilt().ok_or_else(|| {
-                        ParamError::new(
-                            key.name(),
+                        ParamError::of(
+                            key,
                             format!(
                                 "auto: no tilt gives {} mm/s² (at most {:.0}); set tilt instead",
                                 self.g_eff(),
@@ -816,7 +831,7 @@ impl SimParams {
             };
             let (lo, hi) = spec.valid;
             if !v.is_finite() {
-                return Err(ParamError::new(spec.name, "must be a finite number"));
+                return Err(ParamError::of(spec.key, "must be a finite number"));
             }
             if !(lo..=hi).contains(&v) {
                 let unit = if spec.unit.is_empty() {
@@ -829,22 +844,25 @@ impl SimParams {
                     (lo, f64::MAX) => format!("must be at least {lo}{unit}"),
                     (lo, hi) => format!("must be in [{lo}, {hi}]{unit}"),
                 };
-                return Err(ParamError::new(
-                    spec.name,
+                return Err(ParamError::of(
+                    spec.key,
                     format!("{v} is outside: {range}"),
                 ));
             }
         }
         if self.wall_angle.abs() >= 45.0 {
-            return Err(ParamError::new("wall_angle", "must be within ±45°"));
+            return Err(ParamError::of(ParamKey::WallAngle, "must be within ±45°"));
         }
         if self.amp > self.ly / 4.0 {
-            return Err(ParamError::new("amp", "must be at most a quarter of ly"));
+            return Err(ParamError::of(
+                ParamKey::Amp,
+                "must be at most a quarter of ly",
+            ));
         }
         let top_width = self.lx - 2.0 * self.ly * libm::tan(self.wall_angle.to_radians());
         if self.top == TopModel::Wall && top_width < 2.0 {
-            return Err(ParamError::new(
-                "wall_angle",
+            return Err(ParamError::of(
+                ParamKey::WallAngle,
                 format!(
                     "walls leaning {}° inward meet below the top: the box is {top_width:.1} mm \
                      wide at y = ly (lower ly or the angle)",
@@ -980,6 +998,115 @@ mod tests {
         ("friction", "1.5"),
         ("friction_dt", "0.02"),
     ];
+
+    /// Every field of [`SimParams`] is reached by a key of the table: all keys set away
+    /// from the defaults move every field, and the save (through the table) keeps them
+    /// all. A new field without its row fails here (and the destructuring below does not
+    /// compile until the field is named in it).
+    #[test]
+    fn the_table_reaches_every_field_of_sim_params() {
+        let d = SimParams::default();
+        let mut q = d;
+        for (key, value) in OTHER_VALUES {
+            q.set(key, value).expect("valid text");
+        }
+        let SimParams {
+            n,
+            lx,
+            ly,
+            gravity,
+            freq,
+            amp,
+            alpha,
+            alpha_w,
+            alpha_b,
+            wall_angle,
+            base,
+            top,
+            tc,
+            v_el,
+            init_t,
+            friction,
+            friction_dt,
+        } = q;
+        assert_ne!(n, d.n, "n");
+        assert_ne!(lx, d.lx, "lx");
+        assert_ne!(ly, d.ly, "ly");
+        assert_ne!(gravity, d.gravity, "gravity");
+        assert_ne!(freq, d.freq, "freq");
+        assert_ne!(amp, d.amp, "amp");
+        assert_ne!(alpha, d.alpha, "alpha");
+        assert_ne!(alpha_w, d.alpha_w, "alpha_w");
+        assert_ne!(alpha_b, d.alpha_b, "alpha_b");
+        assert_ne!(wall_angle, d.wall_angle, "wall_angle");
+        assert_ne!(base, d.base, "base");
+        assert_ne!(top, d.top, "top");
+        assert_ne!(tc, d.tc, "tc");
+        assert_ne!(v_el, d.v_el, "v_el");
+        assert_ne!(init_t, d.init_t, "init_t");
+        assert_ne!(friction, d.friction, "friction");
+        assert_ne!(friction_dt, d.friction_dt, "friction_dt");
+        let text = serde_json::to_string(&q).expect("saves");
+        let back: SimParams = serde_json::from_str(&text).expect("loads");
+        assert_eq!(back, q, "{text}");
+    }
+
+    /// Gravity changes only through its own keys: a fixed g_eff stays fixed whatever
+    /// else is set, and setting the tilt selects the tilt visibly (g_eff then reads
+    /// `auto`), it does not quietly drop a hidden field.
+    #[test]
+    fn only_tilt_or_g_eff_change_a_fixed_g_eff() {
+        let fixed = Gravity::Fixed(2500.0);
+        let p = SimParams {
+            gravity: fixed,
+            ..SimParams::default()
+        };
+        for (key, value) in OTHER_VALUES {
+            let k = ParamKey::from_name(key).expect("known");
+            if matches!(k.spec().kind, Either(_)) {
+                continue;
+            }
+            let mut q = p;
+            q.set(key, value).expect("valid text");
+            assert_eq!(q.gravity, fixed, "{key} = {value} changed gravity");
+            assert_eq!(q.value(ParamKey::GEff), ParamValue::Number(2500.0), "{key}");
+        }
+        let mut q = p;
+        q.set_value(ParamKey::Tilt, ParamValue::Number(0.1))
+            .expect("a tilt");
+        assert_eq!(q.gravity, Gravity::Tilt(0.1));
+        assert_eq!(q.value(ParamKey::GEff), ParamValue::Auto, "g_eff reads auto");
+        assert_eq!(
+            SimParams {
+                gravity: fixed,
+                ..q
+            },
+            p,
+            "nothing else changed"
+        );
+    }
+
+    /// [`SimParams::validate`] reads each number's range from the table: a value past the
+    /// upper end of its row is refused, with its key named.
+    #[test]
+    fn validate_reads_the_ranges_of_the_table() {
+        for spec in &SPECS {
+            let hi = spec.valid.1;
+            if hi == f64::MAX || !matches!(spec.kind, Count | Number | Either(_)) {
+                continue;
+            }
+            let mut p = SimParams::default();
+            let beyond = 1.5 * hi + 1.0;
+            let value = match spec.kind {
+                Count => ParamValue::Count(beyond as usize),
+                _ => ParamValue::Number(beyond),
+            };
+            p.set_value(spec.key, value).expect("of its kind");
+            let e = p.validate().expect_err(spec.name);
+            assert_eq!(e.key, spec.name, "{e}");
+            assert_eq!(e.param(), Some(spec.key));
+        }
+    }
 
     #[test]
     fn every_key_round_trips_through_text() {

@@ -4,7 +4,7 @@
 
 use crate::disk::Disk;
 use crate::geometry::{BoxGeometry, RADIUS};
-use crate::params::{BaseModel, ParamError, SimParams};
+use crate::params::{BaseModel, ParamError, ParamKey, SimParams};
 use crate::rng::SimRng;
 
 /// Gap kept between disks and from the walls at placement, mm.
@@ -74,8 +74,8 @@ fn room(
         return Ok(());
     }
     let cap = capacity(p, geom);
-    Err(ParamError::new(
-        "n",
+    Err(ParamError::of(
+        ParamKey::N,
         format!(
             "{n} disks do not fit in this {:.0} × {:.0} mm box: at most {cap} (packing \
              fraction {:.2})",

@@ -8,7 +8,7 @@ use crate::dynamics::{NEVER, fly, pair_contact_time, plane_contact_time};
 use crate::effects::{Effects, LocalKind, PendingChange, PerLocalKind, Slot, Touch};
 use crate::geometry::{BoxGeometry, RADIUS};
 use crate::observables::Observables;
-use crate::params::{ParamError, SimParams};
+use crate::params::{ParamError, ParamKey, SimParams};
 use crate::rng::SimRng;
 
 /// The local clock is moved back to 0 once it passes this many seconds, so that round-off
@@ -146,14 +146,14 @@ impl Simulation {
         let floor = sim.base_height();
         for (k, &(x, y, vx, vy)) in disks.iter().enumerate() {
             if ![x, y, vx, vy].iter().all(|v| v.is_finite()) {
-                return Err(ParamError::new(
-                    "n",
+                return Err(ParamError::of(
+                    ParamKey::N,
                     format!("disk {k} has a non-finite value"),
                 ));
             }
             if !sim.geom.contains(x, y, 0.0) || y < floor + RADIUS {
-                return Err(ParamError::new(
-                    "n",
+                return Err(ParamError::of(
+                    ParamKey::N,
                     format!("disk {k} at ({x}, {y}) is outside the box"),
                 ));
             }
@@ -166,8 +166,8 @@ impl Simulation {
         sim.rebuild();
         let v = sim.validate();
         if v.max_overlap > 1e-12 {
-            return Err(ParamError::new(
-                "n",
+            return Err(ParamError::of(
+                ParamKey::N,
                 format!("disks overlap by {:.3e} mm", v.max_overlap),
             ));
         }

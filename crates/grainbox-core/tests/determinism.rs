@@ -1,7 +1,7 @@
 //! Same seed and same sequence of changes: bit-identical trajectories, natively and on
 //! wasm32 (this file also runs under `wasm-bindgen-test` in node; see scripts/test).
 
-use grainbox_core::{BaseModel, Gravity, SimParams, Simulation};
+use grainbox_core::{BaseModel, Gravity, ParamKey, SimParams, Simulation};
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -20,11 +20,11 @@ fn scripted_run(seed: u64) -> u64 {
     };
     let mut sim = Simulation::new(p, seed).expect("valid");
     sim.run_events(60_000);
-    sim.set("alpha_w", "0.4").expect("valid");
-    sim.set("base", "thermal").expect("valid");
-    sim.set("n", "350").expect("fits");
+    sim.set(ParamKey::AlphaW, 0.4).expect("valid");
+    sim.set(ParamKey::Base, BaseModel::Thermal).expect("valid");
+    sim.set(ParamKey::N, 350).expect("fits");
     sim.run_events(60_000);
-    sim.set("friction", "1.5").expect("valid");
+    sim.set(ParamKey::Friction, 1.5).expect("valid");
     sim.advance(0.05);
     sim.state_hash()
 }

@@ -5,7 +5,7 @@ mod common;
 
 use common::box_gas;
 use grainbox_core::effects::{Base, LocalKind};
-use grainbox_core::{BaseModel, Gravity, SimParams, Simulation};
+use grainbox_core::{BaseModel, Gravity, ParamKey, SimParams, Simulation};
 
 /// A small gravity-held gas for the effect checks: 300 disks in a 60 × 200 mm box at
 /// g_eff = 1000 mm/s², thermal base at v0² ≈ 1.37e5 mm²/s².
@@ -49,7 +49,7 @@ fn friction_off_makes_no_ticks() {
     assert!(!sim.effects().active().contains(&"friction"));
     sim.advance(5.0);
     assert_eq!(sim.counters().system, 0, "{:?}", sim.counters());
-    sim.set("friction", "2").expect("valid");
+    sim.set(ParamKey::Friction, 2.0).expect("valid");
     assert!(sim.effects().active().contains(&"friction"));
     let before = sim.counters().system;
     sim.advance(1.0);
@@ -62,14 +62,14 @@ fn friction_off_makes_no_ticks() {
 /// tick multiplies the kinetic energy by exp(−2γ·dt) and nothing else changes it.
 #[test]
 fn friction_cools_the_gas() {
-    let run = |gamma: &str| {
+    let run = |gamma: f64| {
         let mut sim = Simulation::new(box_gas(500, 0.05, 1.0, 1e4), 2).expect("valid");
-        sim.set("friction", gamma).expect("valid");
+        sim.set(ParamKey::Friction, gamma).expect("valid");
         sim.advance(0.5);
         let temperature = sim.kinetic_energy() / sim.len() as f64;
         (temperature, sim.counters().system)
     };
-    let ((t0, _), (t1, ticks)) = (run("0"), run("1"));
+    let ((t0, _), (t1, ticks)) = (run(0.0), run(1.0));
     assert!((t0 / 1e4 - 1.0).abs() < 0.1, "elastic gas: T = {t0}");
     // One tick per ms: 500 in 0.5 s, or 499 when the last falls a round-off past 0.5 s.
     // The ratio is then exact to round-off (measured 3e-14).
@@ -91,14 +91,14 @@ fn friction_cools_the_gas() {
 /// A larger TC time makes more contacts elastic, so the gas dissipates less.
 #[test]
 fn larger_tc_dissipates_less() {
-    let temperature = |tc: &str| {
+    let temperature = |tc: f64| {
         let mut sim = Simulation::new(box_gas(1000, 0.3, 0.5, 1e4), 3).expect("valid");
-        sim.set("tc", tc).expect("valid");
-        sim.set("v_el", "0").expect("valid");
+        sim.set(ParamKey::Tc, tc).expect("valid");
+        sim.set(ParamKey::VEl, 0.0).expect("valid");
         sim.advance(0.05);
         sim.kinetic_energy() / sim.len() as f64
     };
-    let (small, large) = (temperature("1e-6"), temperature("1e-2"));
+    let (small, large) = (temperature(1e-6), temperature(1e-2));
     assert!(
         large > 1.5 * small,
         "T with tc = 1e-2: {large}, with 1e-6: {small}"
@@ -244,15 +244,15 @@ fn collapse_guards_off_and_larger_v_el_dissipates_less() {
     .expect("valid");
     assert!(!off.effects().active().contains(&"collapse-guards"));
     assert!(!off.effects().guard.is_active());
-    let temperature = |v_el: &str| {
+    let temperature = |v_el: f64| {
         let mut sim = Simulation::new(box_gas(1000, 0.3, 0.5, 1e4), 3).expect("valid");
-        sim.set("tc", "0").expect("valid");
-        sim.set("v_el", v_el).expect("valid");
+        sim.set(ParamKey::Tc, 0.0).expect("valid");
+        sim.set(ParamKey::VEl, v_el).expect("valid");
         sim.advance(0.05);
         sim.kinetic_energy() / sim.len() as f64
     };
     // T0 = 1e4 mm²/s²: impact speeds of order 100 mm/s, most of them below 300.
-    let (small_v, large_v) = (temperature("0"), temperature("300"));
+    let (small_v, large_v) = (temperature(0.0), temperature(300.0));
     assert!(
         large_v > 1.5 * small_v,
         "T with v_el = 300: {large_v}, with 0: {small_v}"

@@ -6,7 +6,7 @@ mod common;
 
 use common::{box_gas, run_checked};
 use grainbox_core::effects::LocalKind;
-use grainbox_core::{BaseModel, Gravity, SimParams, Simulation};
+use grainbox_core::{BaseModel, Gravity, ParamKey, Setting, SimParams, Simulation, TopModel};
 
 const EVENTS: u64 = 1_000_000;
 
@@ -162,41 +162,43 @@ fn every_parameter_changed_mid_flight() {
         ..SimParams::default()
     };
     let mut sim = Simulation::new(p, 9).expect("valid");
+    use BaseModel::{Elastic, Piston, Thermal};
+    use ParamKey::*;
     let changes = [
-        ("tilt", "0.1"),
-        ("g_eff", "3000"),
-        ("freq", "30"),
-        ("amp", "0.5"),
-        ("amp", "2.5"),
-        ("alpha", "0.5"),
-        ("alpha_w", "0.0"),
-        ("alpha_b", "0.8"),
-        ("wall_angle", "8"),
-        ("wall_angle", "-5"),
-        ("base", "thermal"),
-        ("base", "piston"),
-        ("base", "elastic"),
-        ("top", "open"),
-        ("top", "wall"),
-        ("tc", "1e-4"),
-        ("v_el", "1"),
-        ("n", "700"),
-        ("n", "250"),
-        ("lx", "50"),
-        ("ly", "90"),
-        ("lx", "120"),
-        ("init_t", "5000"),
-        ("friction", "2"),
-        ("friction_dt", "0.01"),
-        ("friction", "0"),
-        ("base", "thermal"),
+        Setting::new(Tilt, 0.1),
+        Setting::new(GEff, 3000.0),
+        Setting::new(Freq, 30.0),
+        Setting::new(Amp, 0.5),
+        Setting::new(Amp, 2.5),
+        Setting::new(Alpha, 0.5),
+        Setting::new(AlphaW, 0.0),
+        Setting::new(AlphaB, 0.8),
+        Setting::new(WallAngle, 8.0),
+        Setting::new(WallAngle, -5.0),
+        Setting::new(Base, Thermal),
+        Setting::new(Base, Piston),
+        Setting::new(Base, Elastic),
+        Setting::new(Top, TopModel::Open),
+        Setting::new(Top, TopModel::Wall),
+        Setting::new(Tc, 1e-4),
+        Setting::new(VEl, 1.0),
+        Setting::new(N, 700),
+        Setting::new(N, 250),
+        Setting::new(Lx, 50.0),
+        Setting::new(Ly, 90.0),
+        Setting::new(Lx, 120.0),
+        Setting::new(InitT, 5000.0),
+        Setting::new(Friction, 2.0),
+        Setting::new(FrictionDt, 0.01),
+        Setting::new(Friction, 0.0),
+        Setting::new(Base, Thermal),
     ];
-    for (key, value) in changes {
-        sim.set(key, value)
-            .unwrap_or_else(|e| panic!("{key}={value}: {e}"));
+    for change in changes {
+        sim.set(change.key, change.value)
+            .unwrap_or_else(|e| panic!("{change}: {e}"));
         run_checked(&mut sim, EVENTS / changes.len() as u64 + 1000, 2);
         let v = sim.validate();
-        assert!(v.is_clean(), "after {key}={value}: {v:?}");
+        assert!(v.is_clean(), "after {change}: {v:?}");
     }
     assert_eq!(sim.len(), 250);
     assert_eq!(sim.params().lx, 120.0);
@@ -216,7 +218,10 @@ fn impossible_changes_are_refused_without_side_effects() {
         ("n", "banana"),
         ("lx", "5"),
     ] {
-        let err = sim.set(key, value).expect_err(key);
+        // Text as a user gives it: parsed at the edge, then applied.
+        let err = Setting::parse(key, value)
+            .and_then(|s| sim.set(s.key, s.value))
+            .expect_err(key);
         assert_eq!(err.key, key, "{err}");
         assert_eq!(sim.state_hash(), hash, "{key}={value} changed the state");
     }

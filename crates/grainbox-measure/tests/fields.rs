@@ -3,7 +3,7 @@
 //! thermal base at T0 = v0²) T is uniform and equal to T0, the mean flow is zero and the
 //! density is barometric, n(y) ∝ exp(−g·y/T0).
 
-use grainbox_core::{NoSampler, SimParams, Simulation, scenes};
+use grainbox_core::{NoSampler, ParamKey, SimParams, Simulation, scenes};
 use grainbox_measure::analysis::{SideFlow, convection};
 use grainbox_measure::fields::{
     Averaging, FieldConfig, FieldSampler, FieldSet, Fields, MIN_SAMPLES,
@@ -236,7 +236,7 @@ fn window_generation_gaps_and_subsets() {
     assert!((span - 4.0).abs() < 0.03, "span after a gap {span}");
 
     // A parameter change restarts the averages (and the grid follows the box).
-    sim.set("lx", "150").expect("set lx");
+    sim.set(ParamKey::Lx, 150.0).expect("set lx");
     run(&mut sim, &mut cumulative, 0.5);
     let f = cumulative.fields();
     assert!(f.span <= 0.5 + 1e-9, "span after a change {}", f.span);
