@@ -355,3 +355,18 @@ fn app_benches_print_frame_times_and_preset_prices() {
         );
     }
 }
+
+/// docs/cli.md's table of `--set` keys describes every row of the parameter table.
+#[test]
+fn the_cli_doc_describes_every_parameter_key() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/cli.md");
+    let doc = std::fs::read_to_string(path).expect("docs/cli.md");
+    for key in grainbox_core::ParamKey::ALL {
+        let name = format!("`{}`", key.name());
+        assert!(
+            doc.lines()
+                .any(|l| l.starts_with("| `") && l.contains(&name)),
+            "docs/cli.md's key table does not describe {name}"
+        );
+    }
+}

@@ -4,7 +4,7 @@
 //! elastic floor never settles; a converged convecting flow is a ready picture, and its
 //! own estimate of the correlation agrees with the correlation against a long reference.
 
-use grainbox_core::{BaseModel, NoSampler, SimParams, Simulation, scenes};
+use grainbox_core::{BaseModel, NoSampler, ParamKey, SimParams, Simulation, scenes};
 use grainbox_measure::fields::FieldConfig;
 use grainbox_measure::picture::{PictureQuality, Readiness, velocity_correlation};
 use grainbox_measure::relaxation::{MAX_BLOCKS, RelaxState, Relaxation, RelaxedFields, WINDOW};
@@ -92,7 +92,7 @@ fn a_parameter_change_settles_again_and_drops_the_old_averages() {
     let t = sim.time() + 5.0;
     sim.run(t, u64::MAX, &mut s);
     assert!(s.span() > 4.9);
-    sim.set("alpha_w", "1").expect("valid");
+    sim.set(ParamKey::AlphaW, 1.0).expect("valid");
     let t = sim.time() + 0.2;
     sim.run(t, u64::MAX, &mut s);
     assert_eq!(s.state(), RelaxState::Settling);
