@@ -20,7 +20,7 @@ use super::fields_out::{convection_json, fields_json};
 use super::maps_png::write_pngs;
 use super::plot::{Chart, Series, linear};
 use crate::app::maps::format_value;
-use grainbox_core::{Scene, SimParams, Simulation};
+use grainbox_core::{ParamKey, Scene, SimParams, Simulation};
 use grainbox_measure::analysis::{Convection, convection};
 use grainbox_measure::fields::{FieldConfig, FieldSampler, Fields};
 
@@ -172,13 +172,35 @@ fn write_member(out: &Path, scene: &str, r: &Row) -> Result<(), CliError> {
     write_pngs(&dir, &r.fields, &r.conv, &geom)
 }
 
+/// The parameters sweep.csv lists, resolved, by their names in the table: those before
+/// the derived `v0_sq` column and those after it.
+const CSV_KEYS: ([ParamKey; 4], [ParamKey; 3]) = (
+    [ParamKey::N, ParamKey::Lx, ParamKey::Ly, ParamKey::GEff],
+    [ParamKey::Freq, ParamKey::Alpha, ParamKey::AlphaW],
+);
+
+/// The keys' names, comma-separated (CSV header cells).
+fn names(keys: &[ParamKey]) -> String {
+    keys.iter().map(|k| k.name()).collect::<Vec<_>>().join(",")
+}
+
+/// The keys' resolved values in `p`, comma-separated (empty where there is none).
+fn values(p: &SimParams, keys: &[ParamKey]) -> String {
+    keys.iter()
+        .map(|&k| p.resolved(k).map_or_else(String::new, |v| v.to_string()))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
 fn write_csv(path: &Path, rows: &[Row]) -> Result<(), CliError> {
     let mut csv = std::io::BufWriter::new(std::fs::File::create(path)?);
     writeln!(
         csv,
-        "index,label,seed,n,lx,ly,g_eff,v0_sq,freq,alpha,alpha_w,span,wall_s,cells,side_flow,\
+        "index,label,seed,{},v0_sq,{},span,wall_s,cells,side_flow,\
          cell_width,cell_width_err,cell_width_left,cell_width_right,intensity,intensity_err,\
-         symmetry,side_velocity,side_velocity_err,t_max_over_v0sq,nu_min,nu_max,relative_error"
+         symmetry,side_velocity,side_velocity_err,t_max_over_v0sq,nu_min,nu_max,relative_error",
+        names(&CSV_KEYS.0),
+        names(&CSV_KEYS.1)
     )?;
     for r in rows {
         let p = &r.params;
@@ -186,18 +208,13 @@ fn write_csv(path: &Path, rows: &[Row]) -> Result<(), CliError> {
         let (lo, hi) = r.fields.nu_range();
         writeln!(
             csv,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{:.1},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{:.1},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             r.index,
             r.label,
             r.seed,
-            p.n,
-            p.lx,
-            p.ly,
-            p.g_eff(),
+            values(p, &CSV_KEYS.0),
             p.v0_sq(),
-            p.freq,
-            p.alpha,
-            p.alpha_w,
+            values(p, &CSV_KEYS.1),
             r.fields.span,
             r.wall,
             c.cells,
