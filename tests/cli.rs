@@ -271,8 +271,14 @@ fn command_line_writes_fields_maps_and_sweeps() {
         (vec!["--set", "alpha_w=abc"], "alpha_w"),
         (vec!["--set", "alpha_w=7"], "alpha_w"),
         // An unknown key: the message lists the table's keys.
-        (vec!["--set", "warp=1"], "unknown key; known keys: n, lx, ly, tilt, g_eff"),
-        (vec!["--set", "base=wood"], "not one of thermal, piston, elastic"),
+        (
+            vec!["--set", "warp=1"],
+            "unknown key; known keys: n, lx, ly, tilt, g_eff",
+        ),
+        (
+            vec!["--set", "base=wood"],
+            "not one of thermal, piston, elastic",
+        ),
         (vec!["--set", "alpha_w"], "expected KEY=VALUE"),
         (vec!["--scene", "nowhere"], "--scene"),
         (vec!["--warmup=-1"], "--warmup"),

@@ -469,6 +469,10 @@ fn views_and_backends_are_named_as_the_command_line_takes_them() {
         .with(ParamKey::AlphaW, 0.5)
         .expect("valid");
     assert_eq!(s.params.alpha_w, 0.5);
-    assert!(shot("experiment", View::App).with(ParamKey::AlphaW, 7.0).is_err());
+    assert!(
+        shot("experiment", View::App)
+            .with(ParamKey::AlphaW, 7.0)
+            .is_err()
+    );
     assert!(Shot::new("nowhere", View::App).is_err());
 }

@@ -338,7 +338,10 @@ mod tests {
         assert_eq!(p.gravity, grainbox_core::Gravity::Fixed(1234.5));
         assert_eq!((p.n, p.init_t), (321, Some(5000.0)));
         assert_eq!(p.base, grainbox_core::BaseModel::Piston);
-        assert_eq!((s.ab.key, s.ab.value), (ParamKey::Tilt, ParamValue::Number(0.1)));
+        assert_eq!(
+            (s.ab.key, s.ab.value),
+            (ParamKey::Tilt, ParamValue::Number(0.1))
+        );
         let b = s.b_params().expect("on").expect("valid");
         assert_eq!(b.gravity, grainbox_core::Gravity::Tilt(0.1));
         // Saved again and loaded, nothing changes.

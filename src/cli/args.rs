@@ -5,8 +5,8 @@
 use clap::Args;
 
 use super::CliError;
-use grainbox_core::params::PARAM_KEYS;
 pub use grainbox_core::Setting;
+use grainbox_core::params::PARAM_KEYS;
 use grainbox_core::{Scene, SimParams};
 use grainbox_measure::fields::{DEFAULT_CELL, DEFAULT_DT, FieldConfig};
 

@@ -186,7 +186,10 @@ pub fn bench_accuracy(args: &AccuracyArgs) -> Result<(), CliError> {
     )?;
     let friction_ref = run(&reference(friction_exact, FRICTION_TIMES.1))?;
     say("friction reference", &friction_ref);
-    let piston_ref = run(&reference(set(exact, ParamKey::Base, BaseModel::Piston)?, PISTON_REFERENCE))?;
+    let piston_ref = run(&reference(
+        set(exact, ParamKey::Base, BaseModel::Piston)?,
+        PISTON_REFERENCE,
+    ))?;
     say("piston reference", &piston_ref);
 
     let mut cases: Vec<(&'static str, String, Setup, &'static str)> = Vec::new();

@@ -280,8 +280,7 @@ pub fn bench_effects(args: &EffectsArgs) -> Result<(), CliError> {
     std::fs::create_dir_all(&args.out)
         .map_err(|e| CliError::Io(format!("cannot create {}: {e}", args.out.display())))?;
     let clock = Instant::now();
-    let mut rows: Vec<(&'static str, &'static str, &'static [Knob])> =
-        vec![("none", "bare", &[])];
+    let mut rows: Vec<(&'static str, &'static str, &'static [Knob])> = vec![("none", "bare", &[])];
     for e in EFFECTS {
         rows.push((e.name, "off", e.off));
         rows.push((e.name, "on", e.on));

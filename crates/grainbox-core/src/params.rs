@@ -844,10 +844,7 @@ impl SimParams {
                     (lo, f64::MAX) => format!("must be at least {lo}{unit}"),
                     (lo, hi) => format!("must be in [{lo}, {hi}]{unit}"),
                 };
-                return Err(ParamError::of(
-                    spec.key,
-                    format!("{v} is outside: {range}"),
-                ));
+                return Err(ParamError::of(spec.key, format!("{v} is outside: {range}")));
             }
         }
         if self.wall_angle.abs() >= 45.0 {
@@ -1075,7 +1072,11 @@ mod tests {
         q.set_value(ParamKey::Tilt, ParamValue::Number(0.1))
             .expect("a tilt");
         assert_eq!(q.gravity, Gravity::Tilt(0.1));
-        assert_eq!(q.value(ParamKey::GEff), ParamValue::Auto, "g_eff reads auto");
+        assert_eq!(
+            q.value(ParamKey::GEff),
+            ParamValue::Auto,
+            "g_eff reads auto"
+        );
         assert_eq!(
             SimParams {
                 gravity: fixed,

@@ -162,7 +162,6 @@ fn every_parameter_changed_mid_flight() {
         ..SimParams::default()
     };
     let mut sim = Simulation::new(p, 9).expect("valid");
-    use BaseModel::{Elastic, Piston, Thermal};
     use ParamKey::*;
     let changes = [
         Setting::new(Tilt, 0.1),
@@ -175,9 +174,9 @@ fn every_parameter_changed_mid_flight() {
         Setting::new(AlphaB, 0.8),
         Setting::new(WallAngle, 8.0),
         Setting::new(WallAngle, -5.0),
-        Setting::new(Base, Thermal),
-        Setting::new(Base, Piston),
-        Setting::new(Base, Elastic),
+        Setting::new(Base, BaseModel::Thermal),
+        Setting::new(Base, BaseModel::Piston),
+        Setting::new(Base, BaseModel::Elastic),
         Setting::new(Top, TopModel::Open),
         Setting::new(Top, TopModel::Wall),
         Setting::new(Tc, 1e-4),
@@ -191,7 +190,7 @@ fn every_parameter_changed_mid_flight() {
         Setting::new(Friction, 2.0),
         Setting::new(FrictionDt, 0.01),
         Setting::new(Friction, 0.0),
-        Setting::new(Base, Thermal),
+        Setting::new(Base, BaseModel::Thermal),
     ];
     for change in changes {
         sim.set(change.key, change.value)

@@ -4,7 +4,7 @@
 //! elastic floor never settles; a converged convecting flow is a ready picture, and its
 //! own estimate of the correlation agrees with the correlation against a long reference.
 
-use grainbox_core::{BaseModel, NoSampler, ParamKey, SimParams, Simulation, scenes};
+use grainbox_core::{BaseModel, Gravity, NoSampler, ParamKey, SimParams, Simulation, scenes};
 use grainbox_measure::fields::FieldConfig;
 use grainbox_measure::picture::{PictureQuality, Readiness, velocity_correlation};
 use grainbox_measure::relaxation::{MAX_BLOCKS, RelaxState, Relaxation, RelaxedFields, WINDOW};
@@ -58,8 +58,7 @@ fn a_gas_that_cools_forever_is_given_up_on() {
         n: 100,
         lx: 60.0,
         ly: 120.0,
-        tilt: 0.0,
-        g_eff: None,
+        gravity: Gravity::Tilt(0.0),
         base: BaseModel::Elastic,
         alpha: 0.9,
         alpha_w: 0.9,
