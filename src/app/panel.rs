@@ -307,19 +307,7 @@ fn view(ui: &mut Ui, session: &mut Session, ab_value: &mut String) {
     });
     let ab = s.ab;
     if on != ab.on || key != ab.key || text != ab.value.to_string() {
-        // The text box is an edge: its text becomes a value of the key here. A new key
-        // whose values the old text is not (e.g. base after alpha_w = 1) starts from A's
-        // value, to be edited next.
-        match (key.parse(&text), key != ab.key) {
-            (Ok(value), _) => {
-                session.set_ab(on, key, value).ok();
-            }
-            (Err(_), true) => {
-                let value = session.settings.params.value(key);
-                session.set_ab(on, key, value).ok();
-            }
-            (Err(e), false) => session.note_b(format!("B: {e}")),
-        }
+        session.set_ab_text(on, key, &text).ok();
     }
 }
 

@@ -253,6 +253,25 @@ impl Session {
         Ok(())
     }
 
+    /// [`Session::set_ab`] from text (the panel's box is an edge: `text` is parsed here,
+    /// once, as a value of `key`). A new key whose values `text` is not (`base` after
+    /// `alpha_w = 1`) starts from A's value of it, to be edited next; else text that is
+    /// not a value of `key` is refused with a notice and nothing changes.
+    pub fn set_ab_text(&mut self, on: bool, key: ParamKey, text: &str) -> Result<(), String> {
+        match key.parse(text) {
+            Ok(value) => self.set_ab(on, key, value),
+            Err(_) if key != self.settings.ab.key => {
+                let value = self.settings.params.value(key);
+                self.set_ab(on, key, value)
+            }
+            Err(e) => {
+                let e = format!("B: {e}");
+                self.note_b(e.clone());
+                Err(e)
+            }
+        }
+    }
+
     /// Shows `message` about B (e.g. "B: …" for an override that was refused), in place
     /// of the last one.
     pub fn note_b(&mut self, message: String) {
@@ -588,6 +607,35 @@ mod tests {
         assert!(s.b.is_some());
         s.set_ab(false, ParamKey::AlphaW, 1.0).expect("off");
         assert!(s.b.is_none());
+    }
+
+    /// The A/B box's text is parsed once; a new key the old text is no value of starts
+    /// from A's value (so the key list never gets stuck), a bad text changes nothing.
+    #[test]
+    fn a_b_text_is_parsed_at_the_box() {
+        let mut s = Session::new(small());
+        s.set_ab_text(true, ParamKey::AlphaW, "0.5").expect("valid");
+        assert_eq!(s.settings.ab.value, ParamValue::Number(0.5));
+        let err = s
+            .set_ab_text(true, ParamKey::AlphaW, "soft")
+            .expect_err("not a number");
+        assert!(err.contains("alpha_w"), "{err}");
+        assert!(
+            s.notices.iter().any(|n| n.contains("'soft'")),
+            "{:?}",
+            s.notices
+        );
+        assert_eq!(s.settings.ab.value, ParamValue::Number(0.5), "unchanged");
+        s.set_ab_text(true, ParamKey::Base, "0.5")
+            .expect("A's base");
+        assert_eq!(
+            (s.settings.ab.key, s.settings.ab.value),
+            (ParamKey::Base, ParamValue::Base(s.settings.params.base))
+        );
+        s.set_ab_text(true, ParamKey::Base, "piston")
+            .expect("valid");
+        let b = s.b.as_ref().expect("B runs");
+        assert_eq!(b.sim.params().base, grainbox_core::BaseModel::Piston);
     }
 
     #[test]
