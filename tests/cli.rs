@@ -300,6 +300,16 @@ fn command_line_writes_fields_maps_and_sweeps() {
         (vec!["--set", "grid=20"], "use --grid 20"),
         (vec!["--set", "alpha_w=abc"], "alpha_w"),
         (vec!["--set", "alpha_w=7"], "alpha_w"),
+        // An unknown key: the message lists the table's keys.
+        (
+            vec!["--set", "warp=1"],
+            "unknown key; known keys: n, lx, ly, tilt, g_eff",
+        ),
+        (
+            vec!["--set", "base=wood"],
+            "not one of thermal, piston, elastic",
+        ),
+        (vec!["--set", "alpha_w"], "expected KEY=VALUE"),
         (vec!["--scene", "nowhere"], "--scene"),
         (vec!["--warmup=-1"], "--warmup"),
         (vec!["--scene", "v0-scan", "--member", "99"], "--member"),
@@ -311,6 +321,10 @@ fn command_line_writes_fields_maps_and_sweeps() {
         let stderr = String::from_utf8_lossy(&run.stderr);
         assert_eq!(run.status.code(), Some(2), "{bad:?}: {stderr}");
         assert!(stderr.contains(names), "{bad:?}: {stderr}");
+        assert!(
+            !bad_dir.join("summary.json").exists(),
+            "{bad:?}: a refused run wrote output"
+        );
     }
     let run = grainbox(&["sweep", "--scene", "experiment", "--out", arg(&bad_dir)]);
     assert_eq!(run.status.code(), Some(2));
@@ -374,6 +388,21 @@ fn app_benches_print_frame_times_and_preset_prices() {
                 .trim_start()
                 .starts_with(&format!("{preset}: overhead median"))),
             "{preset} missing: {text}"
+        );
+    }
+}
+
+/// docs/cli.md's table of `--set` keys describes every row of the parameter table.
+#[test]
+fn the_cli_doc_describes_every_parameter_key() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/cli.md");
+    let doc = std::fs::read_to_string(path).expect("docs/cli.md");
+    for key in grainbox_core::ParamKey::ALL {
+        let name = format!("`{}`", key.name());
+        assert!(
+            doc.lines()
+                .any(|l| l.starts_with("| `") && l.contains(&name)),
+            "docs/cli.md's key table does not describe {name}"
         );
     }
 }

@@ -17,7 +17,7 @@
 use crate::disk::Disk;
 use crate::effects::{Base, Effects, PendingChange};
 use crate::geometry::{BoxGeometry, RADIUS, SIGMA};
-use crate::params::{ParamError, SimParams};
+use crate::params::{ParamError, ParamKey, ParamValue, SPECS, SimParams};
 use crate::placement::{lattice, placement_band};
 use crate::rng::SimRng;
 use crate::simulation::Simulation;
@@ -112,10 +112,11 @@ fn scatter(
 }
 
 impl Simulation {
-    /// Sets one parameter from text while running (`key` as in `grainbox run --set`).
-    pub fn set(&mut self, key: &str, value: &str) -> Result<(), ParamError> {
+    /// Sets one parameter while running (on top of a change still waiting, if any); on
+    /// error nothing changes. Text becomes a value at the edges ([`crate::Setting::parse`]).
+    pub fn set(&mut self, key: ParamKey, value: impl Into<ParamValue>) -> Result<(), ParamError> {
         let mut p = self.pending_change.map_or(self.params, |c| c.params);
-        p.set(key, value)?;
+        p.set_value(key, value.into())?;
         self.set_params(p)
     }
 
@@ -147,20 +148,15 @@ impl Simulation {
     }
 
     /// Names the changed key in a "does not fit" error: a smaller box is refused as a
-    /// bad `lx` (or `ly`, ...), not as a bad `n`.
+    /// bad `lx` (or another key that changes the disks' room,
+    /// [`crate::params::ParamSpec::room`]), not as a bad `n`.
     fn blame(&self, p: &SimParams, mut e: ParamError) -> ParamError {
-        if e.key == "n" && p.n == self.params.n {
-            let old = &self.params;
-            let changed = [
-                ("lx", p.lx != old.lx),
-                ("ly", p.ly != old.ly),
-                ("wall_angle", p.wall_angle != old.wall_angle),
-                ("amp", p.amp != old.amp),
-                ("base", p.base != old.base),
-                ("top", p.top != old.top),
-            ];
-            if let Some((key, _)) = changed.iter().find(|(_, c)| *c) {
-                e.key = (*key).to_owned();
+        if e.param() == Some(ParamKey::N) && p.n == self.params.n {
+            let changed = SPECS
+                .iter()
+                .find(|s| s.room && p.value(s.key) != self.params.value(s.key));
+            if let Some(s) = changed {
+                e.key = s.name.to_owned();
             }
         }
         e

@@ -402,11 +402,7 @@ fn markdown(
     total: f64,
 ) -> String {
     let mut s = String::new();
-    let sets: Vec<String> = args
-        .sets
-        .iter()
-        .map(|s| format!("{}={}", s.key, s.value))
-        .collect();
+    let sets: Vec<String> = args.sets.iter().map(ToString::to_string).collect();
     let clock = if cpu_clock() {
         "the CPU time of the run's thread (its wall time on an idle core)"
     } else {
