@@ -4,9 +4,9 @@
 
 use super::budget::{FrameReport, Stepper};
 use super::measure::Phase;
-use super::state::{Settings, scene_params};
+use super::state::{AbConfig, Settings, scene_params};
 use super::world::World;
-use grainbox_core::{ParamError, SimParams};
+use grainbox_core::{ParamError, ParamKey, ParamValue, SimParams};
 
 /// How often [`Session::run_until_picture`] looks at the fields, simulated s.
 pub const PICTURE_CHECK: f64 = 0.5;
@@ -28,6 +28,12 @@ pub const MIN_FAST_BUDGET: f64 = 0.008;
 /// than [`FAST_FRAME`] (a software-rendered page), stepping takes as long as the rest —
 /// half the frame rate for twice the simulation speed — up to this.
 pub const MAX_FAST_BUDGET: f64 = 0.25;
+
+/// Most wall time the app steps before its first frame, s ([`Session::head_start`]).
+pub const HEAD_START: f64 = 0.6;
+/// The wall time one step of the head start takes before the picture is looked at
+/// again, s.
+const HEAD_START_STEP: f64 = 0.05;
 
 /// The wall time a racing frame steps, s, when the rest of a frame (drawing, painting,
 /// waiting for the display) takes `other` s: what keeps [`FAST_FRAME`], or as long as the
@@ -160,20 +166,18 @@ impl Session {
         s
     }
 
-    /// Changes one parameter of the running simulation, as a slider does (no restart).
-    /// On error nothing changes and the error is kept in [`Session::error`].
-    pub fn set(&mut self, key: &str, value: &str) -> Result<(), ParamError> {
+    /// Changes one parameter of the running simulation, as a slider does (no restart);
+    /// the simulation checks the new set, once. On error nothing changes and the error is
+    /// kept in [`Session::error`].
+    pub fn set(&mut self, key: ParamKey, value: impl Into<ParamValue>) -> Result<(), ParamError> {
         let mut next = self.settings.params;
-        let result = next
-            .set(key, value)
-            .and_then(|()| next.validate())
-            .and_then(|()| {
-                if next == self.settings.params {
-                    Ok(())
-                } else {
-                    self.a.set_params(next)
-                }
-            });
+        let result = next.set_value(key, value.into()).and_then(|()| {
+            if next == self.settings.params {
+                Ok(())
+            } else {
+                self.a.set_params(next)
+            }
+        });
         match result {
             Ok(()) => {
                 self.settings.params = next;
@@ -230,23 +234,55 @@ impl Session {
 
     /// Turns A/B mode on or off, or changes B's override, and follows it. An override
     /// that B cannot run with is refused (a notice says why) and nothing changes.
-    pub fn set_ab(&mut self, on: bool, key: &str, value: &str) -> Result<(), String> {
+    pub fn set_ab(
+        &mut self,
+        on: bool,
+        key: ParamKey,
+        value: impl Into<ParamValue>,
+    ) -> Result<(), String> {
         let mut next = self.settings.clone();
-        next.ab.on = on;
-        next.ab.key = key.to_owned();
-        next.ab.value = value.to_owned();
+        next.ab = AbConfig {
+            on,
+            key,
+            value: value.into(),
+        };
         if let Some(Err(e)) = next.b_params() {
-            self.notices.retain(|n| !n.starts_with("B: "));
-            self.notices.push(e.clone());
+            self.note_b(e.clone());
             return Err(e);
         }
-        let ab = &mut self.settings.ab;
-        if ab.key != key || ab.value != value {
+        let ab = &self.settings.ab;
+        if (ab.key, ab.value) != (next.ab.key, next.ab.value) {
             self.b = None;
         }
         self.settings.ab = next.ab;
         self.sync_b();
         Ok(())
+    }
+
+    /// [`Session::set_ab`] from text (the panel's box is an edge: `text` is parsed here,
+    /// once, as a value of `key`). A new key whose values `text` is not (`base` after
+    /// `alpha_w = 1`) starts from A's value of it, to be edited next; else text that is
+    /// not a value of `key` is refused with a notice and nothing changes.
+    pub fn set_ab_text(&mut self, on: bool, key: ParamKey, text: &str) -> Result<(), String> {
+        match key.parse(text) {
+            Ok(value) => self.set_ab(on, key, value),
+            Err(_) if key != self.settings.ab.key => {
+                let value = self.settings.params.value(key);
+                self.set_ab(on, key, value)
+            }
+            Err(e) => {
+                let e = format!("B: {e}");
+                self.note_b(e.clone());
+                Err(e)
+            }
+        }
+    }
+
+    /// Shows `message` about B (e.g. "B: …" for an override that was refused), in place
+    /// of the last one.
+    pub fn note_b(&mut self, message: String) {
+        self.notices.retain(|n| !n.starts_with("B: "));
+        self.notices.push(message);
     }
 
     /// Makes B follow A's parameters (except the A/B key); drops B when A/B is off.
@@ -405,6 +441,34 @@ impl Session {
         }
     }
 
+    /// Runs the simulations ahead of the first frame, as fast as they go, until every
+    /// picture is ready or [`HEAD_START`] wall s have passed (`clock` gives wall time in s).
+    /// The page is still loading then (wasm compiled, the canvas not yet drawn), so no one
+    /// waits for it, and the first frame already shows the scene's flow, or comes closer
+    /// to it; where rendering is slow (a software-rendered page draws a few frames per
+    /// second) this saves most of the opening's racing frames. The time to picture counts
+    /// from here.
+    pub fn head_start(&mut self, clock: &dyn Fn() -> f64) {
+        let start = clock();
+        for w in std::iter::once(&mut self.a).chain(self.b.as_mut()) {
+            w.clock.follow(w.phase(), start);
+        }
+        while self.settings.running && self.racing() && clock() - start < HEAD_START {
+            let budget = (HEAD_START - (clock() - start)).min(HEAD_START_STEP);
+            let mut worlds: Vec<&mut dyn super::budget::Chunked> = vec![&mut self.a];
+            if let Some(b) = &mut self.b {
+                worlds.push(b);
+            }
+            let targets = vec![f64::INFINITY; worlds.len()];
+            self.stepper.step(&mut worlds, &targets, budget, clock);
+            self.refresh_measurements(true);
+            let now = clock();
+            for w in std::iter::once(&mut self.a).chain(self.b.as_mut()) {
+                w.clock.follow(w.phase(), now);
+            }
+        }
+    }
+
     /// Whether the app races: some simulation has no ready picture yet (it settles or
     /// averages), so it runs as fast as a responsive UI allows, whatever the chosen speed.
     pub fn racing(&self) -> bool {
@@ -536,6 +600,7 @@ fn unreachable_world(e: &ParamError) -> World {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use grainbox_core::Gravity;
     use std::cell::Cell;
 
     fn small() -> Settings {
@@ -549,7 +614,7 @@ mod tests {
         let mut s = Session::new(small());
         s.a.sim.advance(0.05);
         let t = s.a.sim.time();
-        s.set("alpha_w", "0.5").expect("valid");
+        s.set(ParamKey::AlphaW, 0.5).expect("valid");
         assert_eq!(s.a.sim.params().alpha_w, 0.5);
         assert_eq!(s.settings.params.alpha_w, 0.5);
         assert_eq!(s.a.sim.time(), t, "no restart");
@@ -560,33 +625,66 @@ mod tests {
     fn a_refused_change_keeps_the_last_good_value() {
         let mut s = Session::new(small());
         let before = s.settings.params;
-        let e = s.set("alpha_w", "7").expect_err("outside [0, 1]");
+        let e = s.set(ParamKey::AlphaW, 7.0).expect_err("outside [0, 1]");
         assert_eq!(e.key, "alpha_w");
-        let e = s.set("n", "1000000").expect_err("does not fit");
+        let e = s.set(ParamKey::N, 1_000_000).expect_err("does not fit");
         assert_eq!(e.key, "n");
         assert_eq!(s.settings.params, before);
         assert_eq!(*s.a.sim.params(), before);
         assert!(s.error.is_some());
-        s.set("alpha_w", "0.6").expect("valid");
+        s.set(ParamKey::AlphaW, 0.6).expect("valid");
         assert!(s.error.is_none(), "a good change clears the error");
     }
 
     #[test]
     fn b_follows_a_except_for_its_key() {
         let mut s = Session::new(small());
-        s.set_ab(true, "alpha_w", "1").expect("valid");
+        s.set_ab(true, ParamKey::AlphaW, 1.0).expect("valid");
         let b = s.b.as_ref().expect("B runs");
         assert_eq!(b.sim.params().alpha_w, 1.0);
-        s.set("tilt", "0.08").expect("valid");
-        s.set("alpha_w", "0.3").expect("valid");
+        s.set(ParamKey::Tilt, 0.08).expect("valid");
+        s.set(ParamKey::AlphaW, 0.3).expect("valid");
         let b = s.b.as_ref().expect("B runs");
-        assert_eq!(b.sim.params().tilt, 0.08);
+        assert_eq!(b.sim.params().gravity, Gravity::Tilt(0.08));
         assert_eq!(b.sim.params().alpha_w, 1.0);
-        assert!(s.set_ab(true, "alpha_w", "7").is_err());
-        assert_eq!(s.settings.ab.value, "1", "a bad override changes nothing");
+        assert!(s.set_ab(true, ParamKey::AlphaW, 7.0).is_err());
+        assert_eq!(
+            s.settings.ab.value,
+            ParamValue::Number(1.0),
+            "a bad override changes nothing"
+        );
         assert!(s.b.is_some());
-        s.set_ab(false, "alpha_w", "1").expect("off");
+        s.set_ab(false, ParamKey::AlphaW, 1.0).expect("off");
         assert!(s.b.is_none());
+    }
+
+    /// The A/B box's text is parsed once; a new key the old text is no value of starts
+    /// from A's value (so the key list never gets stuck), a bad text changes nothing.
+    #[test]
+    fn a_b_text_is_parsed_at_the_box() {
+        let mut s = Session::new(small());
+        s.set_ab_text(true, ParamKey::AlphaW, "0.5").expect("valid");
+        assert_eq!(s.settings.ab.value, ParamValue::Number(0.5));
+        let err = s
+            .set_ab_text(true, ParamKey::AlphaW, "soft")
+            .expect_err("not a number");
+        assert!(err.contains("alpha_w"), "{err}");
+        assert!(
+            s.notices.iter().any(|n| n.contains("'soft'")),
+            "{:?}",
+            s.notices
+        );
+        assert_eq!(s.settings.ab.value, ParamValue::Number(0.5), "unchanged");
+        s.set_ab_text(true, ParamKey::Base, "0.5")
+            .expect("A's base");
+        assert_eq!(
+            (s.settings.ab.key, s.settings.ab.value),
+            (ParamKey::Base, ParamValue::Base(s.settings.params.base))
+        );
+        s.set_ab_text(true, ParamKey::Base, "piston")
+            .expect("valid");
+        let b = s.b.as_ref().expect("B runs");
+        assert_eq!(b.sim.params().base, grainbox_core::BaseModel::Piston);
     }
 
     #[test]
@@ -631,7 +729,7 @@ mod tests {
         let mut s = Session::new(small());
         s.select_scene("elastic-walls");
         assert_eq!(s.a.sim.params().alpha_w, 1.0);
-        s.set("alpha_w", "0.4").expect("valid");
+        s.set(ParamKey::AlphaW, 0.4).expect("valid");
         s.reset_to_scene();
         assert_eq!(s.a.sim.params().alpha_w, 1.0);
         assert_eq!(s.a.sim.time(), 0.0);

@@ -6,7 +6,7 @@ mod common;
 
 use common::{box_gas, run_checked};
 use grainbox_core::effects::LocalKind;
-use grainbox_core::{BaseModel, SimParams, Simulation};
+use grainbox_core::{BaseModel, Gravity, ParamKey, Setting, SimParams, Simulation, TopModel};
 
 const EVENTS: u64 = 1_000_000;
 
@@ -18,7 +18,7 @@ fn dense_strongly_inelastic_gas() {
             n: 1500,
             lx: 60.0,
             ly: 120.0,
-            g_eff: Some(2000.0),
+            gravity: Gravity::Fixed(2000.0),
             alpha,
             ..SimParams::default()
         };
@@ -49,7 +49,7 @@ fn earth_gravity_dense_floor_layer() {
         n: 1500,
         lx: 100.0,
         ly: 200.0,
-        g_eff: Some(9810.0),
+        gravity: Gravity::Fixed(9810.0),
         freq: 20.0,
         ..SimParams::default()
     };
@@ -63,7 +63,7 @@ fn packing_fraction_point_seven() {
     let mut sim = Simulation::new(box_gas(2000, 0.7, 1.0, 1e4), 5).expect("fits");
     run_checked(&mut sim, EVENTS, 10);
     let mut p = box_gas(2000, 0.7, 0.5, 1e4);
-    p.g_eff = Some(1000.0);
+    p.gravity = Gravity::Fixed(1000.0);
     let mut sim = Simulation::new(p, 6).expect("fits");
     run_checked(&mut sim, EVENTS / 2, 5);
 }
@@ -75,7 +75,7 @@ fn simultaneous_and_grazing_collisions() {
     let p = SimParams {
         lx: 80.0,
         ly: 80.0,
-        g_eff: Some(0.0),
+        gravity: Gravity::Fixed(0.0),
         alpha: 0.8,
         alpha_w: 1.0,
         base: BaseModel::Elastic,
@@ -112,7 +112,7 @@ fn corners_of_tilted_walls() {
             n: 800,
             lx: 60.0,
             ly: 100.0,
-            g_eff: Some(5000.0),
+            gravity: Gravity::Fixed(5000.0),
             wall_angle: angle,
             alpha_w: 0.3,
             ..SimParams::default()
@@ -134,7 +134,7 @@ fn low_frequency_piston_with_resting_disks() {
         n: 300,
         lx: 40.0,
         ly: 60.0,
-        g_eff: Some(9810.0),
+        gravity: Gravity::Fixed(9810.0),
         base: BaseModel::Piston,
         freq: 2.0,
         amp: 1.0,
@@ -161,41 +161,42 @@ fn every_parameter_changed_mid_flight() {
         ..SimParams::default()
     };
     let mut sim = Simulation::new(p, 9).expect("valid");
+    use ParamKey::*;
     let changes = [
-        ("tilt", "0.1"),
-        ("g_eff", "3000"),
-        ("freq", "30"),
-        ("amp", "0.5"),
-        ("amp", "2.5"),
-        ("alpha", "0.5"),
-        ("alpha_w", "0.0"),
-        ("alpha_b", "0.8"),
-        ("wall_angle", "8"),
-        ("wall_angle", "-5"),
-        ("base", "thermal"),
-        ("base", "piston"),
-        ("base", "elastic"),
-        ("top", "open"),
-        ("top", "wall"),
-        ("tc", "1e-4"),
-        ("v_el", "1"),
-        ("n", "700"),
-        ("n", "250"),
-        ("lx", "50"),
-        ("ly", "90"),
-        ("lx", "120"),
-        ("init_t", "5000"),
-        ("friction", "2"),
-        ("friction_dt", "0.01"),
-        ("friction", "0"),
-        ("base", "thermal"),
+        Setting::new(Tilt, 0.1),
+        Setting::new(GEff, 3000.0),
+        Setting::new(Freq, 30.0),
+        Setting::new(Amp, 0.5),
+        Setting::new(Amp, 2.5),
+        Setting::new(Alpha, 0.5),
+        Setting::new(AlphaW, 0.0),
+        Setting::new(AlphaB, 0.8),
+        Setting::new(WallAngle, 8.0),
+        Setting::new(WallAngle, -5.0),
+        Setting::new(Base, BaseModel::Thermal),
+        Setting::new(Base, BaseModel::Piston),
+        Setting::new(Base, BaseModel::Elastic),
+        Setting::new(Top, TopModel::Open),
+        Setting::new(Top, TopModel::Wall),
+        Setting::new(Tc, 1e-4),
+        Setting::new(VEl, 1.0),
+        Setting::new(N, 700),
+        Setting::new(N, 250),
+        Setting::new(Lx, 50.0),
+        Setting::new(Ly, 90.0),
+        Setting::new(Lx, 120.0),
+        Setting::new(InitT, 5000.0),
+        Setting::new(Friction, 2.0),
+        Setting::new(FrictionDt, 0.01),
+        Setting::new(Friction, 0.0),
+        Setting::new(Base, BaseModel::Thermal),
     ];
-    for (key, value) in changes {
-        sim.set(key, value)
-            .unwrap_or_else(|e| panic!("{key}={value}: {e}"));
+    for change in changes {
+        sim.set(change.key, change.value)
+            .unwrap_or_else(|e| panic!("{change}: {e}"));
         run_checked(&mut sim, EVENTS / changes.len() as u64 + 1000, 2);
         let v = sim.validate();
-        assert!(v.is_clean(), "after {key}={value}: {v:?}");
+        assert!(v.is_clean(), "after {change}: {v:?}");
     }
     assert_eq!(sim.len(), 250);
     assert_eq!(sim.params().lx, 120.0);
@@ -215,7 +216,10 @@ fn impossible_changes_are_refused_without_side_effects() {
         ("n", "banana"),
         ("lx", "5"),
     ] {
-        let err = sim.set(key, value).expect_err(key);
+        // Text as a user gives it: parsed at the edge, then applied.
+        let err = Setting::parse(key, value)
+            .and_then(|s| sim.set(s.key, s.value))
+            .expect_err(key);
         assert_eq!(err.key, key, "{err}");
         assert_eq!(sim.state_hash(), hash, "{key}={value} changed the state");
     }
@@ -232,7 +236,7 @@ fn inelastic_pile_at_rest_costs_no_events() {
         n: 500,
         lx: 40.0,
         ly: 60.0,
-        g_eff: Some(9810.0),
+        gravity: Gravity::Fixed(9810.0),
         alpha: 0.2,
         base: BaseModel::Elastic,
         init_t: Some(1e4),
@@ -276,7 +280,7 @@ fn guards_off_with_strongly_inelastic_grains_are_refused() {
             n: 500,
             lx: 40.0,
             ly: 80.0,
-            g_eff: Some(2000.0),
+            gravity: Gravity::Fixed(2000.0),
             alpha,
             tc: 0.0,
             v_el: 0.0,
@@ -287,7 +291,7 @@ fn guards_off_with_strongly_inelastic_grains_are_refused() {
         let mut sim = Simulation::new(SimParams { tc: 1e-5, ..p }, 13).expect("valid");
         sim.run_events(10_000);
         let hash = sim.state_hash();
-        let err = sim.set("tc", "0").expect_err("refused");
+        let err = sim.set(ParamKey::Tc, 0.0).expect_err("refused");
         assert!(err.message.contains("inelastic collapse"), "{err}");
         assert_eq!(sim.state_hash(), hash);
     }
@@ -325,7 +329,7 @@ fn live_changes_under_stress() {
             _ => ("base", pick(&mut rng, &["thermal", "piston", "elastic"])),
         };
         let before = sim.state_hash();
-        match sim.set(key, value) {
+        match Setting::parse(key, value).and_then(|s| sim.set(s.key, s.value)) {
             Ok(()) => changes += 1,
             Err(e) => {
                 // Only a change that cannot fit the disks may be refused, without effect.
@@ -377,7 +381,7 @@ fn one_guard_off_with_strongly_inelastic_grains_keeps_time_moving() {
                 n: 1500,
                 lx: 60.0,
                 ly: 120.0,
-                g_eff: Some(2000.0),
+                gravity: Gravity::Fixed(2000.0),
                 alpha,
                 tc,
                 v_el,

@@ -7,7 +7,9 @@ use std::sync::mpsc;
 use std::time::Duration;
 
 use grainbox_core::effects::LocalKind;
-use grainbox_core::{BaseModel, NoSampler, RunEnd, Sampler, SimParams, Simulation, TopModel};
+use grainbox_core::{
+    BaseModel, Gravity, NoSampler, RunEnd, Sampler, SimParams, Simulation, TopModel,
+};
 
 /// Runs `f` on its own thread; fails if it has not returned after `seconds` wall seconds.
 fn within<T: Send + 'static>(seconds: u64, f: impl FnOnce() -> T + Send + 'static) -> T {
@@ -24,7 +26,7 @@ fn empty_box(lx: f64, ly: f64) -> SimParams {
     SimParams {
         lx,
         ly,
-        g_eff: Some(0.0),
+        gravity: Gravity::Fixed(0.0),
         alpha: 1.0,
         alpha_w: 1.0,
         base: BaseModel::Elastic,
@@ -142,7 +144,7 @@ fn piston_search_never_bounces_a_disk_in_mid_air() {
 /// rest on the floor.
 fn resting_on_the_floor(tc: f64) -> Simulation {
     let p = SimParams {
-        g_eff: Some(9810.0),
+        gravity: Gravity::Fixed(9810.0),
         alpha: 0.5,
         tc,
         ..empty_box(40.0, 40.0)
@@ -175,7 +177,7 @@ fn disk_at_rest_on_the_floor_costs_no_events() {
 #[test]
 fn disk_sliding_down_an_outward_leaning_wall_keeps_time_moving() {
     let p = SimParams {
-        g_eff: Some(9810.0),
+        gravity: Gravity::Fixed(9810.0),
         alpha_w: 0.5,
         wall_angle: -12.0,
         tc: 0.0,

@@ -4,7 +4,7 @@
 //! elastic floor never settles; a converged convecting flow is a ready picture, and its
 //! own estimate of the correlation agrees with the correlation against a long reference.
 
-use grainbox_core::{BaseModel, NoSampler, SimParams, Simulation, scenes};
+use grainbox_core::{BaseModel, Gravity, NoSampler, ParamKey, SimParams, Simulation, scenes};
 use grainbox_measure::fields::FieldConfig;
 use grainbox_measure::picture::{PictureQuality, Readiness, velocity_correlation};
 use grainbox_measure::relaxation::{MAX_BLOCKS, RelaxState, Relaxation, RelaxedFields, WINDOW};
@@ -58,8 +58,7 @@ fn a_gas_that_cools_forever_is_given_up_on() {
         n: 100,
         lx: 60.0,
         ly: 120.0,
-        tilt: 0.0,
-        g_eff: None,
+        gravity: Gravity::Tilt(0.0),
         base: BaseModel::Elastic,
         alpha: 0.9,
         alpha_w: 0.9,
@@ -92,7 +91,7 @@ fn a_parameter_change_settles_again_and_drops_the_old_averages() {
     let t = sim.time() + 5.0;
     sim.run(t, u64::MAX, &mut s);
     assert!(s.span() > 4.9);
-    sim.set("alpha_w", "1").expect("valid");
+    sim.set(ParamKey::AlphaW, 1.0).expect("valid");
     let t = sim.time() + 0.2;
     sim.run(t, u64::MAX, &mut s);
     assert_eq!(s.state(), RelaxState::Settling);
