@@ -314,6 +314,8 @@ ensure_node_modules() {
         note "npm packages present in ${dir#"$REPO_ROOT"/}/node_modules"
         return
     fi
-    note "installing npm packages into ${dir#"$REPO_ROOT"/}/node_modules (npm ci: playwright-core only, no browser download; ~5 s)"
+    local what
+    what=$(node -p "Object.keys(require('$dir/package.json').devDependencies ?? {}).join(', ')")
+    note "installing npm packages into ${dir#"$REPO_ROOT"/}/node_modules (npm ci: $what; no browser download; ~5 s)"
     (cd "$dir" && npm ci --no-audit --no-fund)
 }
