@@ -9,8 +9,9 @@
 //! The error is the bench's: the RMS of the relative L2 errors of the ν, T and u maps
 //! against the exact model (no collapse guards), either on the setting's own cells (the
 //! cell averages it reports) or against the exact fields on 2.5 mm cells (the detail a
-//! coarser grid cannot show counts too). Noise falls as 1/√(averaging time); bias does
-//! not.
+//! coarser grid cannot show counts too). Noise falls as t^−β with the averaging time t,
+//! β measured by the bench from its averaging-time rows (1/2 for independent samples;
+//! less where the flow fluctuates slowly); bias does not fall.
 
 use std::fmt::Write as _;
 
@@ -32,15 +33,24 @@ pub struct PresetPrice {
     pub bias_err: f64,
     /// Bias against the exact fields (its cells' resolution included), fraction.
     pub resolution: f64,
-    /// noise² × averaging time, s: the noise after t simulated s is √(noise_t / t).
+    /// noise² × averaging time at the measured time [`Self::time`], s.
     pub noise_t: f64,
+    /// The averaging time the bench measured, simulated s.
+    pub time: f64,
+    /// β of noise ∝ t^−β, measured (1/2 for independent samples).
+    pub exponent: f64,
     /// CPU (= wall, on an idle core) seconds per simulated second, the event loop
     /// included.
     pub cost: f64,
 }
 
 impl PresetPrice {
-    /// The expected error after `t` simulated seconds of averaging, √(bias² + noise_t/t),
+    /// The noise² after `t` simulated seconds of averaging: noise_t/time × (time/t)^(2β).
+    fn noise2_after(&self, t: f64) -> f64 {
+        self.noise_t / self.time * (self.time / t).powf(2.0 * self.exponent)
+    }
+
+    /// The expected error after `t` simulated seconds of averaging, √(bias² + noise²(t)),
     /// t capped at the window.
     pub fn error_after(&self, t: f64) -> f64 {
         let t = if self.window > 0.0 {
@@ -48,14 +58,14 @@ impl PresetPrice {
         } else {
             t
         };
-        (self.bias.max(0.0).powi(2) + self.noise_t / t).sqrt()
+        (self.bias.max(0.0).powi(2) + self.noise2_after(t)).sqrt()
     }
 
     /// Simulated seconds of averaging to reach `target` (∞ when the bias is above it).
     pub fn time_to(&self, target: f64) -> f64 {
         let room = target * target - self.bias.max(0.0).powi(2);
         if room > 0.0 {
-            self.noise_t / room
+            self.time * (self.noise_t / self.time / room).powf(0.5 / self.exponent)
         } else {
             f64::INFINITY
         }
@@ -129,6 +139,8 @@ pub fn rounded(p: &Prices) -> Prices {
             bias_err: r(q.bias_err),
             resolution: r(q.resolution),
             noise_t: r(q.noise_t),
+            time: r(q.time),
+            exponent: r(q.exponent),
             cost: r(q.cost),
             ..q
         }),
@@ -169,7 +181,7 @@ pub fn render(measured: &str, p: &Prices) -> String {
             s,
             "        PresetPrice {{\n            preset: {:?},\n            cell: {},\n            \
              dt: {},\n            window: {},\n            bias: {},\n            bias_err: {},\n            resolution: {},\n            \
-             noise_t: {},\n            cost: {},\n        }},",
+             noise_t: {},\n            time: {},\n            exponent: {},\n            cost: {},\n        }},",
             q.preset,
             lit(q.cell),
             lit(q.dt),
@@ -178,6 +190,8 @@ pub fn render(measured: &str, p: &Prices) -> String {
             lit(q.bias_err),
             lit(q.resolution),
             lit(q.noise_t),
+            lit(q.time),
+            lit(q.exponent),
             lit(q.cost)
         );
     }
@@ -359,7 +373,7 @@ mod tests {
     }
 
     #[test]
-    fn noise_falls_as_one_over_root_time_and_the_bias_stays() {
+    fn noise_falls_as_measured_and_the_bias_stays() {
         let p = PresetPrice {
             preset: "x",
             cell: 10.0,
@@ -369,6 +383,8 @@ mod tests {
             bias_err: 0.005,
             resolution: 0.1,
             noise_t: 0.0016 * 40.0,
+            time: 40.0,
+            exponent: 0.5,
             cost: 0.02,
         };
         // 4 % noise after 40 s on a 3 % bias: 5 %.
@@ -376,6 +392,12 @@ mod tests {
         assert!((p.time_to(0.05) - 40.0).abs() < 1e-9);
         assert!(p.time_to(0.03).is_infinite());
         assert!(p.time_to(0.02).is_infinite());
+        // Slower than 1/√t: 4 % at 40 s, 4 % × 4^−0.4 at 160 s.
+        let slow = PresetPrice { exponent: 0.4, ..p };
+        let n160 = 0.04 * 4f64.powf(-0.4);
+        assert!((slow.error_after(160.0) - (0.03f64.powi(2) + n160 * n160).sqrt()).abs() < 1e-12);
+        let e = slow.error_after(160.0);
+        assert!((slow.time_to(e) - 160.0).abs() < 1e-6);
         let w = PresetPrice { window: 20.0, ..p };
         assert_eq!(w.error_after(60.0), p.error_after(20.0));
         assert_eq!(bias_text(0.03, 0.005), "3.0 ± 0.5 %");

@@ -109,11 +109,12 @@ impl Analysed<'_> {
         part.noise2 * self.wall
     }
 
-    /// The cheapest wall time to `target` with `part` (∞ when its bias is above it).
-    fn wall_to(&self, part: &Part, target: f64) -> f64 {
+    /// The cheapest wall time to `target` with `part` (∞ when its bias is above it), the
+    /// noise falling as t^−`exponent` from this row's.
+    fn wall_to(&self, part: &Part, target: f64, exponent: f64) -> f64 {
         let room = target * target - part.bias2.max(0.0);
         if room > 0.0 && part.noise2.is_finite() {
-            self.noise_wall(part) / room
+            self.wall * (part.noise2 / room).powf(0.5 / exponent)
         } else {
             f64::INFINITY
         }
@@ -189,12 +190,13 @@ fn cheapest(
     candidates: &[&Analysed<'_>],
     part: &dyn Fn(&Analysed<'_>) -> Option<Part>,
     target: f64,
+    exponent: f64,
 ) -> Choice {
     let mut best: Option<Choice> = None;
     let mut floor: Option<Choice> = None;
     for a in candidates {
         let Some(p) = part(a) else { continue };
-        let wall = a.wall_to(&p, target);
+        let wall = a.wall_to(&p, target, exponent);
         let c = Choice {
             knob: a.row.knob,
             value: a.row.number,
@@ -222,8 +224,35 @@ fn cheapest(
     })
 }
 
+/// β of noise ∝ t^−β: the least-squares slope of ln(noise) against ln(t) over the
+/// averaging-time rows (own cells), or 1/2 without two of them.
+pub fn noise_exponent(rows: &[Analysed<'_>]) -> f64 {
+    let points: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|a| a.row.knob == "averaging_time_s")
+        .map(|a| (a.row.time.ln(), a.own.combined.noise().ln()))
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
+        .collect();
+    if points.len() < 2 {
+        return 0.5;
+    }
+    let n = points.len() as f64;
+    let (mx, my) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x / n, b + y / n));
+    let sxy: f64 = points.iter().map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = points.iter().map(|(x, _)| (x - mx).powi(2)).sum();
+    let beta = -sxy / sxx;
+    if beta.is_finite() && beta > 0.05 {
+        beta
+    } else {
+        0.5
+    }
+}
+
 /// The price table and the presets' prices.
 pub fn prices(rows: &[Analysed<'_>]) -> Prices {
+    let exponent = noise_exponent(rows);
     let priced: Vec<&Analysed<'_>> = rows
         .iter()
         .filter(|a| {
@@ -239,8 +268,8 @@ pub fn prices(rows: &[Analysed<'_>]) -> Prices {
         .collect();
     let targets = TARGETS.map(|target| TargetPrice {
         target,
-        cells: cheapest(&on_cells, &|a| Some(a.own.combined), target),
-        fields: cheapest(&priced, &|a| a.fine.map(|f| f.combined), target),
+        cells: cheapest(&on_cells, &|a| Some(a.own.combined), target, exponent),
+        fields: cheapest(&priced, &|a| a.fine.map(|f| f.combined), target, exponent),
     });
     let presets = crate::app::accuracy::Preset::ALL.map(|p| {
         let a = rows
@@ -256,6 +285,8 @@ pub fn prices(rows: &[Analysed<'_>]) -> Prices {
                 bias_err: a.own.combined.bias_err(),
                 resolution: a.fine.map_or(f64::NAN, |f| f.combined.bias()),
                 noise_t: a.own.combined.noise2 * a.row.time,
+                time: a.row.time,
+                exponent,
                 cost: a.cost,
             },
             None => PresetPrice {
@@ -267,6 +298,8 @@ pub fn prices(rows: &[Analysed<'_>]) -> Prices {
                 bias_err: f64::NAN,
                 resolution: f64::NAN,
                 noise_t: f64::NAN,
+                time: f64::NAN,
+                exponent,
                 cost: f64::NAN,
             },
         }
