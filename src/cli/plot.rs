@@ -149,8 +149,8 @@ pub fn linear(path: &Path, chart: &Chart<'_>) -> Result<(), CliError> {
     })
 }
 
-/// One setting on an error chart: its expected error √(floor² + noise_wall/w) against
-/// the wall time w, its bias floor, and its measured points.
+/// One setting on an error chart: its expected error √(floor² + noise²(w)) against the
+/// wall time w, its bias floor, and its measured points.
 pub struct Curve {
     /// Legend text.
     pub label: String,
@@ -158,8 +158,8 @@ pub struct Curve {
     pub floor: f64,
     /// Whether the floor is resolved (drawn dashed only then).
     pub floor_resolved: bool,
-    /// noise² × wall time, s: the noise after w s of wall time is √(noise_wall/w).
-    pub noise_wall: f64,
+    /// How its noise falls with the wall time of averaging (the price table's law).
+    pub noise: crate::app::accuracy::prices::NoiseLaw,
     /// Measured (wall s, error, its standard error).
     pub points: Vec<(f64, f64, f64)>,
 }
@@ -197,7 +197,7 @@ pub fn error_panels(path: &Path, panels: &[Panel<'_>]) -> Result<(), CliError> {
                 c.points
                     .iter()
                     .map(|p| p.1)
-                    .chain([c.floor, (c.floor.powi(2) + c.noise_wall / xb).sqrt()])
+                    .chain([c.floor, (c.floor.powi(2) + c.noise.noise2_after(xb)).sqrt()])
             });
             let (y0, y1) = decades(ys);
             let mut c = builder(area, panel.title)
@@ -219,7 +219,10 @@ pub fn error_panels(path: &Path, panels: &[Panel<'_>]) -> Result<(), CliError> {
                 let line: Vec<(f64, f64)> = (0..=80)
                     .map(|i| {
                         let w = xa * (xb / xa).powf(f64::from(i) / 80.0);
-                        (w, (curve.floor.powi(2) + curve.noise_wall / w).sqrt())
+                        (
+                            w,
+                            (curve.floor.powi(2) + curve.noise.noise2_after(w)).sqrt(),
+                        )
                     })
                     .filter(|p| p.1.is_finite() && p.1 > 0.0)
                     .collect();

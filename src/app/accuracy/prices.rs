@@ -44,10 +44,45 @@ pub struct PresetPrice {
     pub cost: f64,
 }
 
+/// How the noise falls with averaging: noise² = `noise2` after `at` (simulated or wall
+/// seconds: one clock throughout), and noise ∝ t^−`exponent` from there. The one law of
+/// the presets' labels, the bench's price table and its chart.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NoiseLaw {
+    /// noise² after `at`.
+    pub noise2: f64,
+    /// The time it was measured after, s.
+    pub at: f64,
+    /// β of noise ∝ t^−β (1/2 for independent samples).
+    pub exponent: f64,
+}
+
+impl NoiseLaw {
+    /// noise² after `t` s: noise2 × (at/t)^(2β).
+    pub fn noise2_after(&self, t: f64) -> f64 {
+        self.noise2 * (self.at / t).powf(2.0 * self.exponent)
+    }
+
+    /// The time, s, after which `bias2` + noise² falls to `target`² (∞ when the bias is
+    /// at or above it).
+    pub fn time_to(&self, target: f64, bias2: f64) -> f64 {
+        let room = target * target - bias2;
+        if room > 0.0 && self.noise2.is_finite() {
+            self.at * (self.noise2 / room).powf(0.5 / self.exponent)
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
 impl PresetPrice {
-    /// The noise² after `t` simulated seconds of averaging: noise_t/time × (time/t)^(2β).
-    fn noise2_after(&self, t: f64) -> f64 {
-        self.noise_t / self.time * (self.time / t).powf(2.0 * self.exponent)
+    /// The preset's noise against simulated seconds of averaging.
+    fn noise(&self) -> NoiseLaw {
+        NoiseLaw {
+            noise2: self.noise_t / self.time,
+            at: self.time,
+            exponent: self.exponent,
+        }
     }
 
     /// The expected error after `t` simulated seconds of averaging, √(bias² + noise²(t)),
@@ -58,17 +93,12 @@ impl PresetPrice {
         } else {
             t
         };
-        (self.bias.max(0.0).powi(2) + self.noise2_after(t)).sqrt()
+        (self.bias.max(0.0).powi(2) + self.noise().noise2_after(t)).sqrt()
     }
 
     /// Simulated seconds of averaging to reach `target` (∞ when the bias is above it).
     pub fn time_to(&self, target: f64) -> f64 {
-        let room = target * target - self.bias.max(0.0).powi(2);
-        if room > 0.0 {
-            self.time * (self.noise_t / self.time / room).powf(0.5 / self.exponent)
-        } else {
-            f64::INFINITY
-        }
+        self.noise().time_to(target, self.bias.max(0.0).powi(2))
     }
 }
 

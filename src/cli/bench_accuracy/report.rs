@@ -8,7 +8,7 @@ use std::io::Write as _;
 use super::runs::{Done, Maps, cpu_clock};
 use super::{AVERAGING, AccuracyArgs, Against, FINE, Group, Kind, Plan, Row, Source, Timed};
 use crate::app::accuracy::prices::{
-    self, Choice, PresetPrice, Prices, TARGETS, TargetPrice, bias_text, pct, seconds,
+    self, Choice, NoiseLaw, PresetPrice, Prices, TARGETS, TargetPrice, bias_text, pct, seconds,
 };
 use crate::cli::CliError;
 use crate::cli::plot::{Curve, Panel, error_panels};
@@ -104,19 +104,12 @@ pub struct Analysed<'a> {
 }
 
 impl Analysed<'_> {
-    /// noise² × wall time of this setting's combined error, s (own cells).
-    fn noise_wall(&self, part: &Part) -> f64 {
-        part.noise2 * self.wall
-    }
-
-    /// The cheapest wall time to `target` with `part` (∞ when its bias is above it), the
-    /// noise falling as t^−`exponent` from this row's.
-    fn wall_to(&self, part: &Part, target: f64, exponent: f64) -> f64 {
-        let room = target * target - part.bias2.max(0.0);
-        if room > 0.0 && part.noise2.is_finite() {
-            self.wall * (part.noise2 / room).powf(0.5 / exponent)
-        } else {
-            f64::INFINITY
+    /// How `part`'s noise falls with the wall time of averaging, from this row's.
+    fn noise(&self, part: &Part, exponent: f64) -> NoiseLaw {
+        NoiseLaw {
+            noise2: part.noise2,
+            at: self.wall,
+            exponent,
         }
     }
 }
@@ -196,7 +189,7 @@ fn cheapest(
     let mut floor: Option<Choice> = None;
     for a in candidates {
         let Some(p) = part(a) else { continue };
-        let wall = a.wall_to(&p, target, exponent);
+        let wall = a.noise(&p, exponent).time_to(target, p.bias2.max(0.0));
         let c = Choice {
             knob: a.row.knob,
             value: a.row.number,
@@ -558,6 +551,7 @@ fn format_cost(c: f64) -> String {
 
 /// The curves of accuracy.png: error against wall time, the bias floor, measured points.
 fn curves(rows: &[Analysed<'_>], fine: bool) -> Vec<Curve> {
+    let exponent = noise_exponent(rows);
     let pick = |a: &Analysed<'_>| -> Option<Part> {
         if fine {
             a.fine.map(|f| f.combined)
@@ -609,7 +603,7 @@ fn curves(rows: &[Analysed<'_>], fine: bool) -> Vec<Curve> {
             label,
             floor: p.bias2.max(0.0).sqrt(),
             floor_resolved: p.resolved(2.0),
-            noise_wall: a.noise_wall(&p),
+            noise: a.noise(&p, exponent),
             points,
         });
     }
