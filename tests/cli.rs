@@ -43,6 +43,7 @@ fn bench_effects_writes_effects_csv() {
         "piston-base",
         "collapse-guards",
         "friction",
+        "friction-stepped",
         "field-sampling",
     ] {
         for state in ["off", "on"] {

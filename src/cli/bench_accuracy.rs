@@ -12,13 +12,14 @@
 //! s of averaging, fields every 10 ms on 10 mm cells, the scene's collapse guards. The
 //! field knobs (sampling interval, cell size, the app's presets, the averaging time) do
 //! not change a trajectory: their samplers all run on the same default runs. The physics
-//! knobs (`tc`, `v_el`, friction's step) have runs of their own.
+//! knobs (`tc`, `v_el`, the step of the paper's time-stepped friction) have runs of
+//! their own.
 //!
 //! # References
 //! The exact model (no collapse guards, tc = v_el = 0) with `--references` other seeds
 //! (`--seed` + 1000, …), [`REFERENCE`] s of averaging each: fields every 2 ms on 2.5 mm
 //! cells, and every 5 ms on each cell size a row uses. Friction's step has its own
-//! reference ([`FRICTION`] 1/s at the step [`FRICTION_REFERENCE_DT`]).
+//! reference: [`FRICTION`] 1/s, exact ([`FRICTION_REFERENCE_DT`] = 0).
 //!
 //! # Error, bias, noise
 //! [`grainbox_measure::bias`]: the relative L2 norms of the ν, T and u maps and their
@@ -63,8 +64,9 @@ pub const FRICTION_TIME: f64 = 30.0;
 pub const FRICTION_REFERENCE_TIME: f64 = 60.0;
 /// Friction rate of the `friction_dt_s` rows, 1/s.
 pub const FRICTION: f64 = 1.0;
-/// Friction's step in its reference, s.
-pub const FRICTION_REFERENCE_DT: f64 = 0.003;
+/// Friction's step in its reference, s: 0, exact friction (the rows measure the
+/// time-stepped friction of the paper's MD against it).
+pub const FRICTION_REFERENCE_DT: f64 = 0.0;
 /// Averaging time of each timing run, simulated s (× `--scale`).
 pub const TIMING: f64 = 10.0;
 /// Added to `--seed` for the reference runs.
@@ -551,7 +553,7 @@ pub fn bench_accuracy(args: &AccuracyArgs) -> Result<(), CliError> {
 
 /// A rough relative speed of `p`'s event loop (for ordering the jobs only).
 fn speed(p: &SimParams) -> f64 {
-    if p.friction > 0.0 {
+    if p.friction > 0.0 && p.friction_dt > 0.0 {
         (p.friction_dt / 0.1).min(1.0)
     } else {
         1.0

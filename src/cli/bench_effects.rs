@@ -148,6 +148,11 @@ pub const EFFECTS: &[EffectCase] = &[
     EffectCase {
         name: "friction",
         off: &[num(Friction, 0.0), num(FrictionDt, 1e-4)],
+        on: &[num(Friction, 1.0)],
+    },
+    EffectCase {
+        name: "friction-stepped",
+        off: &[num(Friction, 0.0), num(FrictionDt, 1e-3)],
         on: &[num(Friction, 1.0), num(FrictionDt, 1e-3)],
     },
     EffectCase {

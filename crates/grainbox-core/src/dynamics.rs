@@ -151,12 +151,24 @@ pub fn first_root_bounded(
 /// none). Analytic and cancellation-free, so that a root search can skip the flight
 /// outside a band (the piston's stroke, a neighbour's reach).
 pub fn band_intervals(p0: f64, v: f64, g: f64, lo: f64, hi: f64) -> [Option<(f64, f64)>; 2] {
-    // {t ≥ 0: p ≥ lo} is one interval (p is concave); {p > hi} is one open interval
+    intervals_between(|level| at_least(p0, v, g, level), lo, hi)
+}
+
+/// The times t ≥ 0 at which a path p(t) lies in [lo, hi], given `at_least(level)`: the
+/// set {t ≥ 0: p ≥ level} as one closed interval (a path that rises at most once and
+/// then falls: a parabola, or a flight under drag), `None` when empty.
+#[inline]
+pub fn intervals_between(
+    at_least: impl Fn(f64) -> Option<(f64, f64)>,
+    lo: f64,
+    hi: f64,
+) -> [Option<(f64, f64)>; 2] {
+    // {t ≥ 0: p ≥ lo} is one interval (p is unimodal); {p > hi} is one open interval
     // inside it, cut out.
-    let Some((a, b)) = at_least(p0, v, g, lo) else {
+    let Some((a, b)) = at_least(lo) else {
         return [None, None];
     };
-    match at_least(p0, v, g, hi) {
+    match at_least(hi) {
         Some((c, d)) if d > c => {
             let first = (c > a).then_some((a, c.min(b)));
             let second = (d < b).then_some((d.max(a), b));

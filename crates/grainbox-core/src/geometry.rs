@@ -1,6 +1,6 @@
 //! The box: side walls (possibly tilted), base and top, as planes with inward normals.
 
-use crate::dynamics::plane_contact_time;
+use crate::flight::Flight;
 use crate::params::{SimParams, TopModel};
 
 /// Disk radius σ/2, mm.
@@ -27,14 +27,14 @@ impl Plane {
         self.nx * x + self.ny * y + self.c
     }
 
-    /// Time until a disk centred at (x, y) mm with velocity (vx, vy) mm/s, under gravity
-    /// `g` (mm/s², along −y), touches the plane, s ([`crate::dynamics::NEVER`] for never).
+    /// Time until a disk centred at (x, y) mm with velocity (vx, vy) mm/s, flying by
+    /// `flight`, touches the plane, s ([`crate::dynamics::NEVER`] for never).
     #[inline(always)]
-    pub fn contact_time(&self, x: f64, y: f64, vx: f64, vy: f64, g: f64) -> f64 {
-        plane_contact_time(
+    pub fn contact_time(&self, x: f64, y: f64, vx: f64, vy: f64, flight: Flight) -> f64 {
+        flight.plane_time(
             self.distance(x, y) - RADIUS,
             self.nx * vx + self.ny * vy,
-            -g * self.ny,
+            -flight.g * self.ny,
         )
     }
 

@@ -1,11 +1,14 @@
 //! Exact running sums of the whole gas: kinetic energy, vertical momentum and height,
 //! with their time integrals. Between events every disk in flight falls on a parabola, so
-//! its part of each sum is a polynomial in time; a disk at rest on a fixed floor adds a
+//! its part of each sum is a polynomial in time (under exact friction, a combination of
+//! e^(−γt), τ and φ: [`crate::drag`]); a disk at rest on a fixed floor adds a
 //! constant, and one riding the piston a sinusoid. The integrals are therefore exact, and
 //! events add their jumps. O(1) per event, and only when a run asks for it
 //! ([`crate::Simulation::enable_observables`]).
 
+use crate::drag;
 use crate::effects::Piston;
+use crate::flight::Flight;
 
 /// Running sums at local time `t`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -50,10 +53,12 @@ impl Observables {
         }
     }
 
-    /// Moves the sums from their time to `t` under gravity `g`, integrating on the way;
-    /// `piston` is the base when it is one (the riding disks move with it).
+    /// Moves the sums from their time to `t` with the disks in flight flying by `flight`,
+    /// integrating on the way; `piston` is the base when it is one (the riding disks move
+    /// with it).
     #[inline]
-    pub fn advance(&mut self, t: f64, g: f64, piston: Option<&Piston>) {
+    pub fn advance(&mut self, t: f64, flight: Flight, piston: Option<&Piston>) {
+        let g = flight.g;
         let dt = t - self.t;
         if dt == 0.0 {
             return;
@@ -85,6 +90,24 @@ impl Observables {
             self.falling,
         );
         let (dt2, dt3) = (dt * dt, dt * dt * dt);
+        if flight.gamma != 0.0 {
+            // Under drag v(s) = v·e^(−γs) − g·τ(s)·ŷ, y(s) = y + v_y·τ − g·φ
+            // (`crate::drag`): each sum is a combination of e, τ, φ and their integrals.
+            let z = flight.gamma * dt;
+            let e = libm::exp(-z);
+            let tau = dt * drag::e1(z);
+            let phi = dt2 * drag::e2(z);
+            self.kinetic_integral += k * dt * drag::e1(2.0 * z) - g * p * dt2 * drag::e_tau_e(z)
+                + 0.5 * n * g * g * dt3 * drag::e_tau2(z)
+                + kr_int;
+            self.height_integral += s * dt + p * phi - n * g * dt3 * drag::e_phi(z) + sr_int;
+            self.kinetic = e * e * k - g * tau * e * p + 0.5 * n * g * g * tau * tau + kr1;
+            self.momentum_y = e * p - n * g * tau + pr1;
+            self.height = s + p * tau - n * g * phi + sr1;
+            self.span += dt;
+            self.t = t;
+            return;
+        }
         self.kinetic_integral += k * dt - 0.5 * g * p * dt2 + n * g * g * dt3 / 6.0 + kr_int;
         self.height_integral += s * dt + 0.5 * p * dt2 - n * g * dt3 / 6.0 + sr_int;
         self.kinetic = k - g * p * dt + 0.5 * n * g * g * dt2 + kr1;

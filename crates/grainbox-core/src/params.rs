@@ -76,9 +76,11 @@ pub struct SimParams {
     pub v_el: f64,
     /// Temperature of the initial Maxwellian, mm²/s²; unset means v0² (default: unset).
     pub init_t: Option<f64>,
-    /// Friction rate during flight, 1/s: dv/dt = −γ·v, time-stepped (default: 0, off).
+    /// Friction rate during flight, 1/s: dv/dt = −γ·v (default: 0, off).
     pub friction: f64,
-    /// Time step of the friction ticker, s (default: 1e-3).
+    /// How friction runs, s: 0 for exact (the drag in closed form in every flight, the
+    /// default); a positive step for the paper's time-stepped dynamics (every
+    /// `friction_dt` all velocities × exp(−γ·dt)), kept for comparison.
     pub friction_dt: f64,
 }
 
@@ -104,7 +106,7 @@ impl Default for SimParams {
             v_el: 0.1,
             init_t: None,
             friction: 0.0,
-            friction_dt: 1e-3,
+            friction_dt: 0.0,
         }
     }
 }
@@ -467,8 +469,7 @@ pub const SPECS: [ParamSpec; 18] = [
         name: "friction_dt",
         label: "friction step",
         unit: "s",
-        valid: (f64::MIN_POSITIVE, f64::MAX),
-        doc: "time step of the friction ticker",
+        doc: "0: exact friction; > 0: the time step of the paper's time-stepped friction",
         ..ROW
     },
 ];

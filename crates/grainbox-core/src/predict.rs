@@ -1,5 +1,6 @@
 //! Predictions: every disk's earliest contact (a pair, a local) and, apart, when it leaves
-//! its cell. A disk in flight falls on a parabola; a disk at rest on the base
+//! its cell. A disk in flight falls on a parabola (under exact friction, on its drag
+//! counterpart: [`crate::flight::Flight`]); a disk at rest on the base
 //! (`resting.rs`) stays put, or rides the piston, and is listed in its cell's list of
 //! disks at rest: pairs in flight meet at a root of a quadratic, pairs at rest never
 //! meet, and a pair of one of each is a [`RestingPair`]. A gas with no disk at rest
@@ -7,9 +8,10 @@
 
 use crate::cells::NONE;
 use crate::disk::{CellSide, Disk, EventKind, NextEvent};
-use crate::dynamics::{Found, NEVER, fly, pair_contact_time, plane_contact_time};
+use crate::dynamics::{Found, NEVER, plane_contact_time};
 use crate::effects::RestingPair;
 use crate::effects::Slot;
+use crate::flight::Flight;
 use crate::simulation::Simulation;
 
 impl Simulation {
@@ -17,7 +19,11 @@ impl Simulation {
     /// side.
     #[inline(always)]
     fn crossing(&self, d: &Disk) -> (f64, CellSide) {
-        let g = self.effects.gravity;
+        let flight = self.effects.flight();
+        if flight.gamma != 0.0 {
+            return self.crossing_by(d, flight);
+        }
+        let g = flight.g;
         let (cx, cy) = self.grid.coords(d.cell as usize);
         let (x_lo, x_hi) = self.grid.col_span(cx);
         let (y_lo, y_hi) = self.grid.row_span(cy);
@@ -43,6 +49,37 @@ impl Simulation {
                 best = t;
                 side = CellSide::Down;
             }
+        }
+        (self.now + best, side)
+    }
+
+    /// [`Simulation::crossing`] for any flight (under drag: vertical edges are linear in
+    /// τ, horizontal ones a root search).
+    fn crossing_by(&self, d: &Disk, flight: Flight) -> (f64, CellSide) {
+        let (cx, cy) = self.grid.coords(d.cell as usize);
+        let (x_lo, x_hi) = self.grid.col_span(cx);
+        let (y_lo, y_hi) = self.grid.row_span(cy);
+        let mut best = NEVER;
+        let mut side = CellSide::Up;
+        let mut edge = |t: f64, s: CellSide| {
+            if t < best {
+                best = t;
+                side = s;
+            }
+        };
+        if d.vx > 0.0 && x_hi < f64::INFINITY {
+            edge(flight.plane_time(x_hi - d.x, -d.vx, 0.0), CellSide::Right);
+        } else if d.vx < 0.0 && x_lo > f64::NEG_INFINITY {
+            edge(flight.plane_time(d.x - x_lo, d.vx, 0.0), CellSide::Left);
+        }
+        if y_hi < f64::INFINITY {
+            edge(flight.plane_time(y_hi - d.y, -d.vy, flight.g), CellSide::Up);
+        }
+        if y_lo > f64::NEG_INFINITY {
+            edge(
+                flight.plane_time(d.y - y_lo, d.vy, -flight.g),
+                CellSide::Down,
+            );
         }
         (self.now + best, side)
     }
@@ -81,11 +118,11 @@ impl Simulation {
         if near == 0 {
             return;
         }
-        let g = self.effects.gravity;
+        let flight = self.effects.flight();
         let now = self.now;
         self.effects.locals.for_each_near(near, |k, local| {
             let cap = e.t.min(e.cross_t) - now;
-            let dt = local.contact_time(d, g, now, cap);
+            let dt = local.contact_time(d, flight, now, cap);
             if now + dt < e.t {
                 e.t = now + dt;
                 e.kind = EventKind::Local(Slot::new(k));
@@ -121,7 +158,7 @@ impl Simulation {
         rows: (usize, usize),
         e: &mut NextEvent,
     ) {
-        let g = self.effects.gravity;
+        let flight = self.effects.flight();
         let now = self.now;
         let mut best = e.t - now;
         for row in rows.0..=rows.1 {
@@ -130,11 +167,8 @@ impl Simulation {
                 while j != NONE {
                     let o = &self.disks[j as usize];
                     if j as usize != i {
-                        let dt = now - o.t;
-                        let ox = o.x + o.vx * dt;
-                        let oy = o.y + (o.vy - 0.5 * g * dt) * dt;
-                        let ovy = o.vy - g * dt;
-                        let t = pair_contact_time(ox - d.x, oy - d.y, o.vx - d.vx, ovy - d.vy, 1.0);
+                        let (ox, oy, ovx, ovy) = flight.fly(o.x, o.y, o.vx, o.vy, now - o.t);
+                        let t = flight.pair_time(ox - d.x, oy - d.y, ovx - d.vx, ovy - d.vy);
                         if t < best {
                             best = t;
                             e.t = now + t;
@@ -159,7 +193,7 @@ impl Simulation {
             rx: f.x - r.x,
             ry: f.y - r.y,
             v: (f.vx, f.vy),
-            g: self.effects.gravity,
+            flight: self.effects.flight(),
             piston: self.effects.base().and_then(|b| b.piston()),
             now: self.now,
         }
@@ -205,13 +239,13 @@ impl Simulation {
         rows: (usize, usize),
         e: &mut NextEvent,
     ) {
-        let (g, now) = (self.effects.gravity, self.now);
+        let (flight, now) = (self.effects.flight(), self.now);
         for row in rows.0..=rows.1 {
             for col in cols.0..=cols.1 {
                 let mut j = self.grid.head[row * self.grid.nx + col];
                 while j != NONE {
                     let o = &self.disks[j as usize];
-                    let (x, y, vx, vy) = fly(o.x, o.y, o.vx, o.vy, g, now - o.t);
+                    let (x, y, vx, vy) = flight.fly(o.x, o.y, o.vx, o.vy, now - o.t);
                     let f = Disk { x, y, vx, vy, ..*o };
                     if let Found::Root(t) | Found::Budget(t) =
                         self.resting_pair(&f, d).search(e.t - now)

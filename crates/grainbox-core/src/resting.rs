@@ -278,6 +278,7 @@ impl Simulation {
     /// [`MAX_GROUP`] disks are considered.
     fn group_rest(&mut self, i: usize, v: (f64, f64)) -> bool {
         let (g, now, tc) = (self.effects.gravity, self.now, self.effects.guard.tc);
+        let flight = self.effects.flight();
         let (rest, trap) = (self.effects.guard.rest_speed(g), self.trap_speed());
         let (_, vp) = self.base_motion();
         // Members: (disk, x, y, touch, speed).
@@ -300,8 +301,7 @@ impl Simulation {
                         if group.iter().any(|m| m.0 == ju) || group.len() >= MAX_GROUP {
                             continue;
                         }
-                        let (ox, oy, vx, vy) =
-                            crate::dynamics::fly(o.x, o.y, o.vx, o.vy, g, now - o.t);
+                        let (ox, oy, vx, vy) = flight.fly(o.x, o.y, o.vx, o.vy, now - o.t);
                         let speed = (vx * vx + (vy - vp) * (vy - vp)).sqrt();
                         let lasting = now - o.last < tc;
                         let slow = vx.abs() <= rest && (vy - vp).abs() <= rest;

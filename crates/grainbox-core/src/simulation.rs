@@ -4,7 +4,7 @@ use crate::calendar::CalendarQueue;
 use crate::cells::{CellGrid, NONE};
 use crate::counters::EventCounters;
 use crate::disk::{CellSide, Disk, EventKind, NextEvent};
-use crate::dynamics::{NEVER, fly};
+use crate::dynamics::NEVER;
 use crate::effects::{Effects, LocalKind, PendingChange, PerLocalKind, Touch};
 use crate::geometry::{BoxGeometry, RADIUS};
 use crate::observables::Observables;
@@ -101,7 +101,7 @@ pub struct Simulation {
     pub(super) counters: EventCounters,
     pub(super) impulses: Impulses,
     pub(super) observables: Option<Observables>,
-    /// Local time of the next friction tick.
+    /// Local time of the next tick of a time-stepped friction.
     pub(super) friction_next: f64,
     /// A change waiting for the piston to reach a safe height.
     pub(super) pending_change: Option<PendingChange>,
@@ -222,8 +222,8 @@ impl Simulation {
             self.queue.set_lazy(i, e.time());
         }
         self.queue.rebuild();
-        self.friction_next = match self.effects.friction {
-            Some(f) => self.now + f.dt,
+        self.friction_next = match self.effects.friction.and_then(|f| f.tick_interval()) {
+            Some(dt) => self.now + dt,
             None => NEVER,
         };
         if let Some(obs) = self.observables {
@@ -318,14 +318,14 @@ impl Simulation {
     /// Brings disk `i` to the current time (one at rest keeps its state).
     #[inline(always)]
     pub(super) fn sync(&mut self, i: usize) {
-        let g = self.effects.gravity;
+        let flight = self.effects.flight();
         let now = self.now;
         if self.n_resting > 0 && self.resting[i] {
             self.disks[i].t = now;
             return;
         }
         let d = &mut self.disks[i];
-        let (x, y, vx, vy) = fly(d.x, d.y, d.vx, d.vy, g, now - d.t);
+        let (x, y, vx, vy) = flight.fly(d.x, d.y, d.vx, d.vy, now - d.t);
         d.x = x;
         d.y = y;
         d.vx = vx;
@@ -470,7 +470,7 @@ impl Simulation {
         }
         if let Some(obs) = &mut self.observables {
             let piston = self.effects.base().and_then(|b| b.piston());
-            obs.advance(self.now, self.effects.gravity, piston);
+            obs.advance(self.now, self.effects.flight(), piston);
         }
     }
 
@@ -586,6 +586,7 @@ impl Simulation {
             vx: d.vx,
             vy: d.vy,
             g: self.effects.gravity,
+            gamma: self.effects.flight().gamma,
             now: self.now,
             since: self.now - d.last,
             guard: &self.effects.guard,
@@ -613,7 +614,7 @@ impl Simulation {
     }
 
     /// Runs the system event that is due: the pending change if it is, else the piston
-    /// leaving the disks at rest behind, else a friction tick.
+    /// leaving the disks at rest behind, else a tick of time-stepped friction.
     fn run_system(&mut self) {
         self.counters.system += 1;
         if let Some(change) = self.pending_change
@@ -627,9 +628,11 @@ impl Simulation {
             self.release_all();
             return;
         }
-        if let Some(f) = self.effects.friction {
+        if let Some(f) = self.effects.friction
+            && let Some(dt) = f.tick_interval()
+        {
             f.tick(self);
-            self.friction_next = self.now + f.dt;
+            self.friction_next = self.now + dt;
         }
     }
 
@@ -775,7 +778,9 @@ impl Simulation {
             let (h, v) = base.map_or((0.0, 0.0), |b| (b.height(self.now), b.velocity(self.now)));
             return (d.x, d.y + h, 0.0, v);
         }
-        fly(d.x, d.y, d.vx, d.vy, self.effects.gravity, self.now - d.t)
+        self.effects
+            .flight()
+            .fly(d.x, d.y, d.vx, d.vy, self.now - d.t)
     }
 
     /// Calls `f(x, y, vx, vy)` for every disk, at the current time.
@@ -819,7 +824,7 @@ impl Simulation {
         self.impulses.given[LocalKind::Base as usize] = -self.resting_support();
         let piston = self.effects.base().and_then(|b| b.piston());
         if let Some(obs) = &mut self.observables {
-            obs.advance(self.now, self.effects.gravity, piston);
+            obs.advance(self.now, self.effects.flight(), piston);
             obs.reset_integrals();
         }
     }

@@ -37,7 +37,13 @@ fn scripted_run(seed: u64) -> u64 {
 /// flight above it; it reaches the same roots by other steps, so contact times differ in
 /// their last bits. With the old search put back the old hash comes out unchanged, and
 /// scenes without a piston keep their hashes.
-const GOLDEN: u64 = 0x59b2_8231_883e_8601;
+///
+/// Changed by issue 14 (was 0x59b2_8231_883e_8601): the run's last step turns friction
+/// on, and friction is now exact by default (closed-form drag in every flight) instead
+/// of a 1 ms ticker. With `friction_dt = 1e-3` (the old ticker) the old hash comes out
+/// unchanged, and runs without friction keep their hashes and observables bit for bit
+/// (checked on the experiment, paper, piston, pile and dense scenes against 7592cf4).
+const GOLDEN: u64 = 0x8478_3181_e067_64ed;
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]

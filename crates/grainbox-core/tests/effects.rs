@@ -35,59 +35,6 @@ fn energy(sim: &Simulation) -> f64 {
     sim.kinetic_energy() + sim.potential_energy()
 }
 
-/// γ = 0: no friction ticks, no system events at all in a plain run.
-#[test]
-fn friction_off_makes_no_ticks() {
-    let mut sim = Simulation::new(
-        SimParams {
-            n: 300,
-            ..SimParams::default()
-        },
-        1,
-    )
-    .expect("valid");
-    assert!(!sim.effects().active().contains(&"friction"));
-    sim.advance(5.0);
-    assert_eq!(sim.counters().system, 0, "{:?}", sim.counters());
-    sim.set(ParamKey::Friction, 2.0).expect("valid");
-    assert!(sim.effects().active().contains(&"friction"));
-    let before = sim.counters().system;
-    sim.advance(1.0);
-    let ticks = sim.counters().system - before;
-    // One tick per friction_dt = 1 ms.
-    assert!((990..=1010).contains(&ticks), "{ticks} ticks in 1 s");
-}
-
-/// Friction during flight cools the gas, exactly: everything else is elastic, so each
-/// tick multiplies the kinetic energy by exp(−2γ·dt) and nothing else changes it.
-#[test]
-fn friction_cools_the_gas() {
-    let run = |gamma: f64| {
-        let mut sim = Simulation::new(box_gas(500, 0.05, 1.0, 1e4), 2).expect("valid");
-        sim.set(ParamKey::Friction, gamma).expect("valid");
-        sim.advance(0.5);
-        let temperature = sim.kinetic_energy() / sim.len() as f64;
-        (temperature, sim.counters().system)
-    };
-    let ((t0, _), (t1, ticks)) = (run(0.0), run(1.0));
-    assert!((t0 / 1e4 - 1.0).abs() < 0.1, "elastic gas: T = {t0}");
-    // One tick per ms: 500 in 0.5 s, or 499 when the last falls a round-off past 0.5 s.
-    // The ratio is then exact to round-off (measured 3e-14).
-    assert!((499..=500).contains(&ticks), "{ticks} ticks");
-    let exact = (-2.0 * 1.0 * 1e-3 * ticks as f64).exp();
-    assert!(
-        (t1 / t0 / exact - 1.0).abs() < 1e-12,
-        "T ratio {} after {ticks} ticks, exp(−2γ·dt·ticks) = {exact}",
-        t1 / t0
-    );
-    // dv/dt = −γv: T falls as exp(−2γt) = e^{−1} after 0.5 s at γ = 1 (one tick: 0.2 %).
-    assert!(
-        (t1 / t0 / (-1.0f64).exp() - 1.0).abs() < 0.0025,
-        "T ratio {}",
-        t1 / t0
-    );
-}
-
 /// A larger TC time makes more contacts elastic, so the gas dissipates less.
 #[test]
 fn larger_tc_dissipates_less() {

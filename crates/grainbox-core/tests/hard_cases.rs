@@ -150,19 +150,11 @@ fn low_frequency_piston_with_resting_disks() {
     assert!(sim.time() > 0.1, "only {} s simulated", sim.time());
 }
 
-/// Every parameter changed while the gas is running.
-#[test]
-fn every_parameter_changed_mid_flight() {
-    let p = SimParams {
-        n: 400,
-        lx: 80.0,
-        ly: 150.0,
-        base: BaseModel::Piston,
-        ..SimParams::default()
-    };
-    let mut sim = Simulation::new(p, 9).expect("valid");
+/// One change of every parameter, in the order [`every_parameter_changed_mid_flight`]
+/// makes them.
+fn every_change() -> [Setting; 27] {
     use ParamKey::*;
-    let changes = [
+    [
         Setting::new(Tilt, 0.1),
         Setting::new(GEff, 3000.0),
         Setting::new(Freq, 30.0),
@@ -190,16 +182,54 @@ fn every_parameter_changed_mid_flight() {
         Setting::new(FrictionDt, 0.01),
         Setting::new(Friction, 0.0),
         Setting::new(Base, BaseModel::Thermal),
-    ];
+    ]
+}
+
+/// A 400-disk gas on a piston (seed 9) taking `changes` one after the other, with
+/// `events` events in two checked chunks after each.
+fn changed_mid_flight(changes: &[Setting], events: u64) -> Simulation {
+    let p = SimParams {
+        n: 400,
+        lx: 80.0,
+        ly: 150.0,
+        base: BaseModel::Piston,
+        ..SimParams::default()
+    };
+    let mut sim = Simulation::new(p, 9).expect("valid");
     for change in changes {
         sim.set(change.key, change.value)
             .unwrap_or_else(|e| panic!("{change}: {e}"));
-        run_checked(&mut sim, EVENTS / changes.len() as u64 + 1000, 2);
+        run_checked(&mut sim, events, 2);
         let v = sim.validate();
         assert!(v.is_clean(), "after {change}: {v:?}");
     }
+    sim
+}
+
+/// Every parameter changed while the gas is running.
+#[test]
+fn every_parameter_changed_mid_flight() {
+    let changes = every_change();
+    let sim = changed_mid_flight(&changes, EVENTS / changes.len() as u64 + 1000);
     assert_eq!(sim.len(), 250);
     assert_eq!(sim.params().lx, 120.0);
+}
+
+/// A hole found while adding exact friction, not yet fixed (a follow-up of issue 13):
+/// the changes of [`every_parameter_changed_mid_flight`] with fewer events after each
+/// (as if the list had two more) reach, after `top=wall` (α = 0.5, α_w = 0, walls leaning
+/// out by 5°, elastic floor, 45 disks at rest), a grazing three-disk jam in flight: a
+/// disk rising past a neighbour that is pinched against a third held by disks at rest.
+/// The collisions alternate between the two pairs at one instant (each TC-elastic, the
+/// pinched pair confined plastically), taking ~1.6e-7 mm/s of the rising disk's 1.2 mm/s
+/// per exchange: ~10⁷ events for 3 µs. The clock creeps, so the stall detector does not
+/// fire; `run_checked` does. A plastic answer for the whole chain of touching disks
+/// (not only the pair and its fixed supports) would end it.
+#[test]
+#[ignore = "known hole: a grazing three-disk jam (see the doc comment)"]
+fn grazing_three_disk_jam_keeps_time_moving() {
+    // The changes up to `top=wall`.
+    changed_mid_flight(&every_change()[..15], EVENTS / 29 + 1000);
 }
 
 /// Impossible changes are refused and leave the state bit-identical.

@@ -1,23 +1,27 @@
 //! The piston's contact search ([`Piston::search`]) against a brute-force scan: a fine
 //! time grid, every sign change of the gap and every local minimum found by bisection.
 //! Over random disk/piston states — Γ up to 1e4, a 1 Hz piston with disks settling on it,
-//! no gravity — the search never misses a first contact (no dip below −tolerance before
+//! no gravity, linear drag (exact friction) — the search never misses a first contact (no dip below −tolerance before
 //! the time it returns) and never reports a false one (a root it returns touches), and a
 //! time to look again is always before any contact.
 
+use grainbox_core::drag;
 use grainbox_core::dynamics::{Found, NEVER};
 use grainbox_core::effects::{PISTON_TOLERANCE, Piston, Restitution};
+use grainbox_core::flight::Flight;
 use grainbox_core::geometry::RADIUS;
 use grainbox_core::rng::SimRng;
 
 /// One disk/piston state: a disk at height `y` with vertical velocity `vy` under gravity
-/// `g`, the piston at local time `now`, a search capped at `cap` s.
+/// `g` and drag `gamma` (0: none), the piston at local time `now`, a search capped at
+/// `cap` s.
 #[derive(Clone, Copy, Debug)]
 struct State {
     piston: Piston,
     y: f64,
     vy: f64,
     g: f64,
+    gamma: f64,
     now: f64,
     cap: f64,
 }
@@ -27,10 +31,34 @@ impl State {
     fn gap(&self, t: f64) -> (f64, f64) {
         let p = &self.piston;
         let phase = p.omega * (self.now + t) + p.phase0;
+        let (y, v) = if self.gamma > 0.0 {
+            let (y, v, _) = drag::motion(self.y, self.vy, -self.g, self.gamma, t);
+            (y, v)
+        } else {
+            (
+                self.y + (self.vy - 0.5 * self.g * t) * t,
+                self.vy - self.g * t,
+            )
+        };
         (
-            self.y - RADIUS + (self.vy - 0.5 * self.g * t) * t - p.amp * libm::sin(phase),
-            self.vy - self.g * t - p.amp * p.omega * libm::cos(phase),
+            y - RADIUS - p.amp * libm::sin(phase),
+            v - p.amp * p.omega * libm::cos(phase),
         )
+    }
+
+    /// Time until the disk's bottom falls by `drop` mm, s.
+    fn fall(&self, drop: f64) -> f64 {
+        if self.gamma > 0.0 {
+            drag::gap_time(drop, self.vy, -self.g, self.gamma)
+        } else if self.g == 0.0 {
+            if self.vy < 0.0 {
+                drop / -self.vy
+            } else {
+                NEVER
+            }
+        } else {
+            (self.vy + (self.vy * self.vy + 2.0 * self.g * drop).sqrt()) / self.g
+        }
     }
 
     /// When the disk's bottom first falls to the piston's highest point (0 if it is
@@ -40,16 +68,7 @@ impl State {
         if above <= 0.0 {
             return 0.0;
         }
-        let t = if self.g == 0.0 {
-            if self.vy < 0.0 {
-                above / -self.vy
-            } else {
-                NEVER
-            }
-        } else {
-            (self.vy + (self.vy * self.vy + 2.0 * self.g * above).sqrt()) / self.g
-        };
-        t * (1.0 - 1e-9)
+        self.fall(above) * (1.0 - 1e-9)
     }
 
     /// The first time in [0, end] at which the gap falls to −`depth` or below, by brute
@@ -121,6 +140,8 @@ enum Kind {
     Settling,
     /// No gravity.
     Weightless,
+    /// Any gravity and Γ as `Driven`, with linear drag γ log-uniform in [0.05, 50] /s.
+    Dragged,
 }
 
 fn log_uniform(rng: &mut SimRng, lo: f64, hi: f64) -> f64 {
@@ -132,7 +153,7 @@ fn draw(rng: &mut SimRng, kind: Kind) -> State {
     let now = 64.0 * rng.uniform();
     let phase0 = tau * rng.uniform();
     let (g, amp, omega) = match kind {
-        Kind::Driven => {
+        Kind::Driven | Kind::Dragged => {
             let g = log_uniform(rng, 10.0, 1e4);
             let amp = 0.1 + 2.9 * rng.uniform();
             let gamma = log_uniform(rng, 1e-2, 1e4);
@@ -176,6 +197,10 @@ fn draw(rng: &mut SimRng, kind: Kind) -> State {
         y: floor + RADIUS + gap,
         vy,
         g,
+        gamma: match kind {
+            Kind::Dragged => log_uniform(rng, 0.05, 50.0),
+            _ => 0.0,
+        },
         now,
         cap,
     }
@@ -187,12 +212,15 @@ fn draw(rng: &mut SimRng, kind: Kind) -> State {
 fn horizon(s: &State) -> f64 {
     let p = &s.piston;
     let bottom = s.y - RADIUS;
-    let below = if s.g > 0.0 {
-        (s.vy + (s.vy * s.vy + 2.0 * s.g * (bottom + p.amp)).sqrt()) / s.g
-    } else if s.vy < 0.0 {
-        (bottom + p.amp) / -s.vy
+    let below = if s.g > 0.0 || s.vy < 0.0 {
+        s.fall(bottom + p.amp)
     } else {
         20.0 * 2.0 * std::f64::consts::PI / p.omega
+    };
+    let below = if below == NEVER {
+        20.0 * 2.0 * std::f64::consts::PI / p.omega
+    } else {
+        below
     };
     s.cap.min(below * (1.0 + 1e-9) + 1e-12).min(5.0)
 }
@@ -211,9 +239,18 @@ fn check(count: usize, seed: u64) -> Tally {
     // A dip this deep is a contact; the search's tolerance is PISTON_TOLERANCE.
     let depth = 4.0 * PISTON_TOLERANCE;
     for k in 0..count {
-        let kind = [Kind::Driven, Kind::Settling, Kind::Weightless][k % 3];
+        let kind = [
+            Kind::Driven,
+            Kind::Settling,
+            Kind::Weightless,
+            Kind::Dragged,
+        ][k % 4];
         let s = draw(&mut rng, kind);
-        let found = s.piston.search(s.y, s.vy, s.g, s.now, s.cap);
+        let flight = Flight {
+            g: s.g,
+            gamma: s.gamma,
+        };
+        let found = s.piston.search(s.y, s.vy, flight, s.now, s.cap);
         match found {
             Found::Root(t) => {
                 tally.roots += 1;
@@ -251,10 +288,10 @@ fn check(count: usize, seed: u64) -> Tally {
     tally
 }
 
-/// 120 000 states (≥ 1e5) of the three kinds, 40 000 each (about a second).
+/// 160 000 states (≥ 1e5) of the four kinds, 40 000 each (about a second).
 #[test]
 fn piston_search_matches_brute_force() {
-    let tally = check(120_000, 1);
+    let tally = check(160_000, 1);
     eprintln!("{tally:?}");
     assert!(tally.roots > 20_000 && tally.clear > 20_000, "{tally:?}");
 }

@@ -6,7 +6,8 @@ use super::local::{Bounce, LocalEffect, RestContact, Support, Touch};
 use super::piston::{PISTON_TOLERANCE, Piston};
 use super::restitution::Restitution;
 use crate::disk::Disk;
-use crate::dynamics::{closes, plane_contact_time};
+use crate::dynamics::closes;
+use crate::flight::Flight;
 use crate::geometry::{Plane, RADIUS, Rect};
 use crate::params::{BaseModel, SimParams};
 
@@ -112,10 +113,10 @@ impl Base {
 
 impl LocalEffect for Base {
     #[inline(always)]
-    fn contact_time(&self, d: &Disk, g: f64, now: f64, cap: f64) -> f64 {
+    fn contact_time(&self, d: &Disk, flight: Flight, now: f64, cap: f64) -> f64 {
         match self {
-            Self::Piston(piston) => piston.contact_time(d.y, d.vy, g, now, cap),
-            _ => plane_contact_time(d.y - RADIUS, d.vy, -g),
+            Self::Piston(piston) => piston.contact_time(d.y, d.vy, flight, now, cap),
+            _ => flight.plane_time(d.y - RADIUS, d.vy, -flight.g),
         }
     }
 
@@ -131,6 +132,7 @@ impl LocalEffect for Base {
             vy,
             y,
             g,
+            gamma,
             now,
             since,
             guard,
@@ -159,10 +161,16 @@ impl LocalEffect for Base {
                 let vp = piston.velocity(now);
                 let rel = vy - vp;
                 // Not touching (a time to look again), or moving away (the search's own
-                // test): nothing happens.
-                let curvature = g + piston.max_acceleration();
+                // test, with its gap's curvature: drag adds γ·v_y): nothing happens.
+                let flight = Flight { g, gamma };
+                let curvature = flight.vertical_acceleration_bound(vy) + piston.max_acceleration();
+                let bend = if gamma == 0.0 {
+                    -push
+                } else {
+                    -push - gamma * vy
+                };
                 if !closes(
-                    (gap - PISTON_TOLERANCE, rel, -push),
+                    (gap - PISTON_TOLERANCE, rel, bend),
                     curvature,
                     PISTON_TOLERANCE,
                 ) {

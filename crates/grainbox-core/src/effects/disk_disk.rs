@@ -17,7 +17,8 @@ use super::guard::CollapseGuard;
 use super::piston::Piston;
 use super::restitution::Restitution;
 use crate::disk::Disk;
-use crate::dynamics::{Found, Gap, band_intervals, closes, first_root_bounded};
+use crate::dynamics::{Found, Gap, closes, first_root_bounded};
+use crate::flight::Flight;
 
 /// Gap (mm) below which a disk in flight counts as touching one at rest.
 pub const RESTING_PAIR_TOLERANCE: f64 = 1e-10;
@@ -86,7 +87,8 @@ impl DiskDisk {
 /// (xc, y_frame + y_p(t)). The flying one, at (x, y) with velocity (vx, vy) at `now`,
 /// falls under g. The gap h = |r| − σ has h″ ≥ −|r″| ≥ −(g + Aω²) (the curvature of a
 /// distance is never negative), so the search is [`first_root_bounded`], and only where
-/// both |rx| and |ry| can be within reach: analytic windows ([`band_intervals`]).
+/// both |rx| and |ry| can be within reach: analytic windows
+/// ([`crate::dynamics::band_intervals`], or their drag counterparts).
 #[derive(Clone, Copy, Debug)]
 pub struct RestingPair<'a> {
     /// x of the flying disk minus x of the resting one, mm.
@@ -95,8 +97,8 @@ pub struct RestingPair<'a> {
     pub ry: f64,
     /// Velocity of the flying disk, mm/s.
     pub v: (f64, f64),
-    /// Gravity, mm/s².
-    pub g: f64,
+    /// How the flying disk flies (gravity, drag).
+    pub flight: Flight,
     /// The piston the resting disk rides on (`None`: a fixed floor).
     pub piston: Option<&'a Piston>,
     /// Local time of the state, s.
@@ -117,18 +119,30 @@ impl RestingPair<'_> {
             }
             None => (0.0, 0.0, 0.0),
         };
-        let rx = self.rx + vx * s;
-        let ry = self.ry + (vy - 0.5 * self.g * s) * s - hp;
-        let (ux, uy) = (vx, vy - self.g * s - vp);
-        let d = (rx * rx + ry * ry).sqrt();
-        let slope = (rx * ux + ry * uy) / d;
-        let bend = (ux * ux + uy * uy - slope * slope) / d + ry * (-self.g - ap) / d;
+        let g = self.flight.g;
+        if self.flight.gamma == 0.0 {
+            let rx = self.rx + vx * s;
+            let ry = self.ry + (vy - 0.5 * g * s) * s - hp;
+            let (ux, uy) = (vx, vy - g * s - vp);
+            let d = (rx * rx + ry * ry).sqrt();
+            let slope = (rx * ux + ry * uy) / d;
+            let bend = (ux * ux + uy * uy - slope * slope) / d + ry * (-g - ap) / d;
+            return (d - 1.0, slope, bend);
+        }
+        let (x, ux, ax) = self.flight.motion_x(self.rx, vx, s);
+        let (y, wy, ay) = self.flight.motion_y(self.ry, vy, s);
+        let (ry, uy) = (y - hp, wy - vp);
+        let d = (x * x + ry * ry).sqrt();
+        let slope = (x * ux + ry * uy) / d;
+        let bend = (ux * ux + uy * uy - slope * slope) / d + (x * ax + ry * (ay - ap)) / d;
         (d - 1.0, slope, bend)
     }
 
-    /// Bound on the gap's downward curvature, mm/s²: g + Aω².
+    /// Bound on the gap's downward curvature, mm/s²: g + Aω² (under drag the flying
+    /// disk's acceleration bound, |γv + g ŷ|, in place of g).
     fn curvature(&self) -> f64 {
-        self.g + self.piston.map_or(0.0, |p| p.max_acceleration())
+        self.flight.acceleration_bound(self.v.0, self.v.1)
+            + self.piston.map_or(0.0, |p| p.max_acceleration())
     }
 
     /// Whether the pair touches and closes now (the search's own test at s = 0).
@@ -140,14 +154,18 @@ impl RestingPair<'_> {
     pub fn search(&self, cap: f64) -> Found {
         let amp = self.piston.map_or(0.0, |p| p.amp);
         let reach = 1.0 + 1e-9;
-        let [x, _] = band_intervals(self.rx, self.v.0, 0.0, -reach, reach);
+        let [x, _] = self
+            .flight
+            .band_intervals_x(self.rx, self.v.0, -reach, reach);
         let Some((x0, x1)) = x else {
             return Found::Clear;
         };
         let (lo, hi) = (-reach - amp, reach + amp);
         let curvature = self.curvature();
         let mut budget = RESTING_PAIR_STEPS;
-        for (start, end) in band_intervals(self.ry, self.v.1, self.g, lo, hi)
+        for (start, end) in self
+            .flight
+            .band_intervals_y(self.ry, self.v.1, lo, hi)
             .into_iter()
             .flatten()
         {

@@ -1,33 +1,77 @@
-//! Friction during flight, dv/dt = −γ·v: the paper's time-discretized runs. It breaks the
-//! exact parabolas, so it is a system on its own clock: every `dt` all velocities are
-//! multiplied by exp(−γ·dt). Absent (and free) unless γ > 0.
+//! Friction during flight, dv/dt = −γ·v (beads rolling on the plate). Absent (and free)
+//! unless γ > 0. Two ways to run it:
+//! - **exact** (`friction_dt` = 0, the default): the drag is part of every flight, in
+//!   closed form ([`crate::drag`], through [`crate::flight::Flight`]); no events of its
+//!   own, no re-prediction;
+//! - **time-stepped** (`friction_dt` > 0): the paper's time-discretized MD, kept for
+//!   comparison and as an accuracy knob: flights stay parabolas and every `dt` a system
+//!   event multiplies all velocities by exp(−γ·dt) and re-predicts every disk (first
+//!   order in γ·dt, and costly).
 
 use crate::Simulation;
 
-/// The friction ticker.
+/// How friction runs.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Friction {
-    /// Rate γ, 1/s.
-    pub gamma: f64,
-    /// Tick, s.
-    pub dt: f64,
-    /// Velocity factor per tick, exp(−γ·dt).
-    pub factor: f64,
+pub enum Friction {
+    /// Exact linear drag in every flight.
+    Exact {
+        /// Rate γ, 1/s.
+        gamma: f64,
+    },
+    /// The time-stepped ticker.
+    Stepped {
+        /// Rate γ, 1/s.
+        gamma: f64,
+        /// Tick, s.
+        dt: f64,
+        /// Velocity factor per tick, exp(−γ·dt).
+        factor: f64,
+    },
 }
 
 impl Friction {
-    /// Friction at rate `gamma` (1/s) applied every `dt` (s).
+    /// Friction at rate `gamma` (1/s): exact when `dt` is 0, else applied every `dt` s.
     pub fn new(gamma: f64, dt: f64) -> Self {
-        Self {
-            gamma,
-            dt,
-            factor: libm::exp(-gamma * dt),
+        if dt == 0.0 {
+            Self::Exact { gamma }
+        } else {
+            Self::Stepped {
+                gamma,
+                dt,
+                factor: libm::exp(-gamma * dt),
+            }
         }
     }
 
-    /// One tick at the current time: every velocity is multiplied by exp(−γ·dt).
+    /// The rate γ, 1/s.
+    pub fn gamma(&self) -> f64 {
+        match *self {
+            Self::Exact { gamma } | Self::Stepped { gamma, .. } => gamma,
+        }
+    }
+
+    /// The drag rate flights see, 1/s: γ when exact, 0 when stepped.
+    #[inline(always)]
+    pub fn drag(&self) -> f64 {
+        match *self {
+            Self::Exact { gamma } => gamma,
+            Self::Stepped { .. } => 0.0,
+        }
+    }
+
+    /// The tick, s (`None` when exact).
+    pub fn tick_interval(&self) -> Option<f64> {
+        match *self {
+            Self::Exact { .. } => None,
+            Self::Stepped { dt, .. } => Some(dt),
+        }
+    }
+
+    /// One tick at the current time: every velocity is multiplied by exp(−γ·dt) (a
+    /// stepped friction only; exact friction has no ticks).
     pub(crate) fn tick(&self, sim: &mut Simulation) {
-        let factor = self.factor;
-        sim.change_all_velocities(|vx, vy| (vx * factor, vy * factor));
+        if let Self::Stepped { factor, .. } = *self {
+            sim.change_all_velocities(|vx, vy| (vx * factor, vy * factor));
+        }
     }
 }

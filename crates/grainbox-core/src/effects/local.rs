@@ -14,6 +14,7 @@ use super::guard::CollapseGuard;
 use super::side_wall::SideWall;
 use super::top_wall::TopWall;
 use crate::disk::Disk;
+use crate::flight::Flight;
 use crate::geometry::{Plane, Rect};
 use crate::rng::SimRng;
 
@@ -75,6 +76,8 @@ pub struct Touch<'a> {
     pub vy: f64,
     /// Gravity along −y, mm/s².
     pub g: f64,
+    /// Drag rate of the flight (exact friction), 1/s; 0 without.
+    pub gamma: f64,
     /// Local time of the contact, s.
     pub now: f64,
     /// Time since the disk's last collision, s (for the TC guard).
@@ -122,12 +125,13 @@ pub enum RestContact {
 
 /// What every local provides to the scheduler.
 pub trait LocalEffect {
-    /// Time from local time `now` until disk `d` (at time `now`) touches this local under
-    /// gravity `g` (mm/s²), s ([`crate::dynamics::NEVER`] for never). A local whose search
+    /// Time from local time `now` until disk `d` (at time `now`), flying by `flight`
+    /// (gravity, and drag when friction is exact), touches this local, s
+    /// ([`crate::dynamics::NEVER`] for never). A local whose search
     /// is costly may stop at `cap` s (the disk has an earlier event; it is asked again
     /// after it), and may return an earlier time to look again: its bounce must then find
     /// the disk not touching and return `None`.
-    fn contact_time(&self, d: &Disk, g: f64, now: f64, cap: f64) -> f64;
+    fn contact_time(&self, d: &Disk, flight: Flight, now: f64, cap: f64) -> f64;
 
     /// The outcome of the contact `touch`, or `None` when the contact leaves the disk
     /// unchanged (not touching, or already moving away: no velocity change is recorded).
@@ -222,9 +226,9 @@ macro_rules! register_locals {
 
             /// See [`LocalEffect::contact_time`].
             #[inline(always)]
-            pub fn contact_time(&self, d: &Disk, g: f64, now: f64, cap: f64) -> f64 {
+            pub fn contact_time(&self, d: &Disk, flight: Flight, now: f64, cap: f64) -> f64 {
                 match self {
-                    $(Self::$kind(l) => LocalEffect::contact_time(l, d, g, now, cap),)+
+                    $(Self::$kind(l) => LocalEffect::contact_time(l, d, flight, now, cap),)+
                 }
             }
 

@@ -13,8 +13,10 @@
 //!   thermal wall, [`Piston`] in `piston.rs`, or elastic floor). The scene's list is
 //!   [`Locals`], built in [`Effects::new`]; each cell of the grid knows which of them a
 //!   disk in it can reach.
-//! - **systems** on their own clock: [`Friction`] (`friction.rs`) and a
-//!   [`PendingChange`] waiting for the piston (`pending_change.rs`).
+//! - **systems** on their own clock: a [`PendingChange`] waiting for the piston
+//!   (`pending_change.rs`), and the time-stepped [`Friction`] when asked for;
+//! - the **flight** between events ([`crate::flight::Flight`]): a parabola, or the
+//!   closed-form flight under linear drag when [`Friction`] is exact (`friction.rs`).
 //!
 //! How each effect of a scene is assembled, and what it costs when off:
 //! - **gravity** (`g_eff`): a number in the flight formulas; 0 gives straight flights
@@ -28,7 +30,10 @@
 //! - **top wall** (`top`): present or absent from the list of locals.
 //! - **collapse guards** (`tc`, `v_el`): consulted only by dissipative contacts, so an
 //!   elastic scene never evaluates them; `tc = v_el = 0` switches them off.
-//! - **friction** (`friction` > 0): a ticker on its own clock; `None` schedules no event.
+//! - **friction** (`friction` > 0): exact (`friction_dt` = 0) it is a rate in the flight
+//!   formulas, behind one branch that a scene without it always takes the same way;
+//!   time-stepped, a ticker on its own clock. `None` changes no flight and schedules no
+//!   event.
 //! - **field sampling**: a [`crate::Sampler`] the caller hands to
 //!   [`crate::Simulation::run`]; without one the loop never stops for it
 //!   ([`FIELD_SAMPLING`] is its name in summaries).
@@ -58,6 +63,7 @@ pub use restitution::Restitution;
 pub use side_wall::SideWall;
 pub use top_wall::TopWall;
 
+use crate::flight::Flight;
 use crate::geometry::BoxGeometry;
 use crate::params::SimParams;
 
@@ -76,7 +82,7 @@ pub struct Effects {
     pub guard: CollapseGuard,
     /// The walls and the base, in the order their contacts are tested.
     pub locals: Locals,
-    /// Friction during flight (time-stepped), when γ > 0.
+    /// Friction during flight (exact or time-stepped), when γ > 0.
     pub friction: Option<Friction>,
 }
 
@@ -104,6 +110,15 @@ impl Effects {
             guard: CollapseGuard::new(p.tc, p.v_el, p.dissipative()),
             locals,
             friction: (p.friction > 0.0).then(|| Friction::new(p.friction, p.friction_dt)),
+        }
+    }
+
+    /// How disks fly between events: gravity, and the exact friction's drag if on.
+    #[inline(always)]
+    pub fn flight(&self) -> Flight {
+        Flight {
+            g: self.gravity,
+            gamma: self.friction.map_or(0.0, |f| f.drag()),
         }
     }
 

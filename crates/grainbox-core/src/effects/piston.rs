@@ -4,17 +4,18 @@
 //!
 //! # The contact search
 //! The gap h(t) = y(t) − σ/2 − y_p(t) between a parabola and the sinusoid has
-//! h″ ≥ −(g + Aω²), so conservative advancement ([`first_root_bounded`]) never skips its
+//! h″ ≥ −(g + Aω²) (under drag −(|g + γ·v_y| + Aω²), v_y the disk's velocity now), so conservative advancement ([`first_root_bounded`]) never skips its
 //! first root. It only runs where a contact is possible at all: while the disk's bottom
 //! is inside the piston's band [−A, A], whose entry and exit times are analytic
-//! ([`band_intervals`]); the flight above the band costs nothing. It stops at the disk's
+//! ([`crate::dynamics::band_intervals`]); the flight above the band costs nothing. It stops at the disk's
 //! current best event time (`cap`: anything later is looked for again after that event)
 //! and after [`PISTON_STEPS`] steps, in which case it returns the time it reached as a
 //! time to look again: the bounce then finds the disk not touching and does nothing
 //! ([`crate::effects::Base`]), so a disk is never bounced in mid-air.
 
 use super::restitution::Restitution;
-use crate::dynamics::{Found, NEVER, band_intervals, first_root_bounded};
+use crate::dynamics::{Found, NEVER, first_root_bounded};
+use crate::flight::Flight;
 use crate::geometry::RADIUS;
 
 /// Gap (mm) below which a disk counts as touching the piston.
@@ -61,10 +62,10 @@ impl Piston {
         self.amp * self.omega * self.omega
     }
 
-    /// Where the search for a disk at height `y` (mm) with vertical velocity `vy` (mm/s)
-    /// under gravity `g` (mm/s²), at local time `now`, ends: the time from `now` of the
-    /// first contact, a time to look again, or nothing before `cap` s.
-    pub fn search(&self, y: f64, vy: f64, g: f64, now: f64, cap: f64) -> Found {
+    /// Where the search for a disk at height `y` (mm) with vertical velocity `vy` (mm/s),
+    /// flying by `flight`, at local time `now`, ends: the time from `now` of the first
+    /// contact, a time to look again, or nothing before `cap` s.
+    pub fn search(&self, y: f64, vy: f64, flight: Flight, now: f64, cap: f64) -> Found {
         let bottom = y - RADIUS;
         let pad = 1e-9 * (1.0 + self.amp);
         let (lo, hi) = (-self.amp - pad, self.amp + pad);
@@ -72,19 +73,20 @@ impl Piston {
             // Below the lowest piston position (round-off): look from now on.
             [Some((0.0, cap)), None]
         } else {
-            band_intervals(bottom, vy, g, lo, hi)
+            flight.band_intervals_y(bottom, vy, lo, hi)
         };
         let gap = |s: f64| {
             let phase = self.omega * (now + s) + self.phase0;
             let (sin, cos) = (libm::sin(phase), libm::cos(phase));
             let w = self.omega;
+            let (y, v, a) = flight.motion_y(bottom, vy, s);
             (
-                bottom + (vy - 0.5 * g * s) * s - self.amp * sin,
-                vy - g * s - self.amp * w * cos,
-                -g + self.amp * w * w * sin,
+                y - self.amp * sin,
+                v - self.amp * w * cos,
+                a + self.amp * w * w * sin,
             )
         };
-        let curvature = g + self.max_acceleration();
+        let curvature = flight.vertical_acceleration_bound(vy) + self.max_acceleration();
         let mut budget = PISTON_STEPS;
         for (start, end) in windows.into_iter().flatten() {
             if start > cap {
@@ -104,11 +106,11 @@ impl Piston {
         Found::Clear
     }
 
-    /// Time from `now` until a disk at height `y` with vertical velocity `vy` under gravity
-    /// `g` touches the piston, or an earlier time to look again ([`Piston::search`]);
-    /// [`NEVER`] when there is no contact within `cap` s.
-    pub fn contact_time(&self, y: f64, vy: f64, g: f64, now: f64, cap: f64) -> f64 {
-        match self.search(y, vy, g, now, cap) {
+    /// Time from `now` until a disk at height `y` with vertical velocity `vy`, flying by
+    /// `flight`, touches the piston, or an earlier time to look again
+    /// ([`Piston::search`]); [`NEVER`] when there is no contact within `cap` s.
+    pub fn contact_time(&self, y: f64, vy: f64, flight: Flight, now: f64, cap: f64) -> f64 {
+        match self.search(y, vy, flight, now, cap) {
             Found::Root(t) | Found::Budget(t) => t,
             Found::Clear => NEVER,
         }

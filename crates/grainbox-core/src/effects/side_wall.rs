@@ -5,6 +5,7 @@ use super::local::{Bounce, LocalEffect, RestContact, Support, Touch};
 use super::piston::Piston;
 use super::restitution::Restitution;
 use crate::disk::Disk;
+use crate::flight::Flight;
 use crate::geometry::{Plane, RADIUS, Rect};
 
 /// One side wall.
@@ -18,8 +19,8 @@ pub struct SideWall {
 
 impl LocalEffect for SideWall {
     #[inline(always)]
-    fn contact_time(&self, d: &Disk, g: f64, _now: f64, _cap: f64) -> f64 {
-        self.plane.contact_time(d.x, d.y, d.vx, d.vy, g)
+    fn contact_time(&self, d: &Disk, flight: Flight, _now: f64, _cap: f64) -> f64 {
+        self.plane.contact_time(d.x, d.y, d.vx, d.vy, flight)
     }
 
     /// The normal component is reversed and scaled by α_w (1 under the guards). A leaning

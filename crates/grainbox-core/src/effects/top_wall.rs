@@ -4,6 +4,7 @@
 use super::local::{Bounce, LocalEffect, RestContact, Touch};
 use super::piston::Piston;
 use crate::disk::Disk;
+use crate::flight::Flight;
 use crate::geometry::{Plane, RADIUS, Rect};
 
 /// The top wall.
@@ -15,8 +16,8 @@ pub struct TopWall {
 
 impl LocalEffect for TopWall {
     #[inline(always)]
-    fn contact_time(&self, d: &Disk, g: f64, _now: f64, _cap: f64) -> f64 {
-        self.plane.contact_time(d.x, d.y, d.vx, d.vy, g)
+    fn contact_time(&self, d: &Disk, flight: Flight, _now: f64, _cap: f64) -> f64 {
+        self.plane.contact_time(d.x, d.y, d.vx, d.vy, flight)
     }
 
     /// Elastic: v_y is reversed when the disk moves up; a disk already moving down

@@ -193,7 +193,15 @@ mod tests {
     #[test]
     fn old_saves_load_with_their_meaning() {
         let p: SimParams = serde_json::from_str(OLD_DEFAULT).expect("loads");
-        assert_eq!(p, SimParams::default());
+        // The old default step (1 ms) loads as written: turned on, friction would run
+        // time-stepped as it did then. Everything else is today's default.
+        assert_eq!(
+            p,
+            SimParams {
+                friction_dt: 1e-3,
+                ..SimParams::default()
+            }
+        );
         let p: SimParams = serde_json::from_str(OLD_FIXED).expect("loads");
         assert_eq!(p.gravity, Gravity::Fixed(1234.5), "g_eff won over tilt");
         assert_eq!(
@@ -229,8 +237,10 @@ mod tests {
             assert_eq!(back, p, "{text}");
         }
         let text = serde_json::to_string(&SimParams::default()).expect("saves");
-        let old: serde_json::Value = serde_json::from_str(OLD_DEFAULT).expect("json");
+        let mut old: serde_json::Value = serde_json::from_str(OLD_DEFAULT).expect("json");
         let new: serde_json::Value = serde_json::from_str(&text).expect("json");
-        assert_eq!(new, old, "the defaults save as they always did");
+        // Only the default friction step changed (exact friction, issue 14).
+        old["friction_dt"] = serde_json::json!(0.0);
+        assert_eq!(new, old, "the defaults save in the old shape");
     }
 }

@@ -1,0 +1,392 @@
+//! Free flight under gravity and linear drag, dv/dt = −g·ŷ − γ·v (rolling friction of a
+//! bead on the plate), in closed form, and the contact times it needs.
+//!
+//! With τ(t) = (1 − e^(−γt))/γ and φ(t) = (t − τ)/γ, a disk starting at (x, y) with
+//! velocity (vx, vy) is at
+//!
+//! x(t) = x + vx·τ,  y(t) = y + vy·τ − g·φ,  v(t) = v·e^(−γt) − g·τ·ŷ,
+//!
+//! which is the parabola when γ → 0 (τ → t, φ → t²/2). Two disks under the same drag and
+//! gravity move relative to each other on a straight line in τ, so their contact is the
+//! root of the frictionless quadratic in τ, mapped back to t ([`t_of_tau`]); it happens
+//! only if that τ is below 1/γ (the disks stop before). A gap to a plane,
+//! h(t) = h0 + vn·τ + an·φ (an: gravity along the plane's normal), has
+//! h″ = (an − γ·vn)·e^(−γt): one sign for the whole flight, and a bound that only
+//! shrinks with time. [`gap_time`] finds its first root by conservative advancement on
+//! that bound: Newton steps from the left that never pass the root.
+//!
+//! Small γt would lose digits in the differences above, so τ, φ and the integrals of
+//! [`crate::observables`] are evaluated as t^k times a function of z = γt, by its Taylor
+//! series below z = 1.
+
+use crate::dynamics::NEVER;
+
+/// (1 − e^(−z))/z, accurate for every z ≥ 0 (1 at z = 0).
+#[inline]
+pub fn e1(z: f64) -> f64 {
+    if z == 0.0 { 1.0 } else { -libm::expm1(-z) / z }
+}
+
+/// Terms of the Taylor series below: enough for 1e-17 at z < 1 (they fall faster than
+/// 2^k/k!).
+const TERMS: usize = 22;
+
+/// The series' coefficients c_k of (−z)^k, k = 0..[`TERMS`]: `kind` 0 for [`e2`]
+/// (1/(k+2)!), 1 for [`e_tau_e`] ((2^(k+1) − 1)/(k+2)!), 2 for [`e_tau2`]
+/// ((2^(k+2) − 2)/(k+3)!), 3 for [`e_phi`] (1/(k+3)!).
+const fn coefficients(kind: u8) -> [f64; TERMS] {
+    let mut c = [0.0; TERMS];
+    let mut k = 0;
+    while k < TERMS {
+        let shift = if kind >= 2 { 3 } else { 2 };
+        let mut f = 1.0;
+        let mut n = 2;
+        while n <= k + shift {
+            f /= n as f64;
+            n += 1;
+        }
+        let two = (1u64 << (k + if kind == 2 { 2 } else { 1 })) as f64;
+        c[k] = match kind {
+            0 | 3 => f,
+            1 => (two - 1.0) * f,
+            _ => (two - 2.0) * f,
+        };
+        k += 1;
+    }
+    c
+}
+
+const C_E2: [f64; TERMS] = coefficients(0);
+const C_TAU_E: [f64; TERMS] = coefficients(1);
+const C_TAU2: [f64; TERMS] = coefficients(2);
+const C_PHI: [f64; TERMS] = coefficients(3);
+
+/// Σ_k c_k·(−z)^k by Horner, 0 ≤ z < 1, with as many terms as z needs.
+#[inline]
+fn series(z: f64, c: &[f64; TERMS]) -> f64 {
+    let n = if z < 1e-3 {
+        6
+    } else if z < 0.03 {
+        10
+    } else {
+        TERMS
+    };
+    let mut sum = 0.0;
+    for k in (0..n).rev() {
+        sum = sum * -z + c[k];
+    }
+    sum
+}
+
+/// (z − 1 + e^(−z))/z²: φ(t) = t²·e2(γt) (½ at z = 0).
+#[inline]
+pub fn e2(z: f64) -> f64 {
+    if z < 1.0 {
+        series(z, &C_E2)
+    } else {
+        (z - 1.0 + libm::exp(-z)) / (z * z)
+    }
+}
+
+/// (e1(z) − e1(2z))/z: ∫₀ᵗ τ·e^(−γs) ds = t²·e_tau_e(γt) (½ at z = 0).
+#[inline]
+pub fn e_tau_e(z: f64) -> f64 {
+    if z < 1.0 {
+        series(z, &C_TAU_E)
+    } else {
+        (e1(z) - e1(2.0 * z)) / z
+    }
+}
+
+/// (z − 3/2 + 2e^(−z) − e^(−2z)/2)/z³: ∫₀ᵗ τ² ds = t³·e_tau2(γt) (⅓ at z = 0).
+#[inline]
+pub fn e_tau2(z: f64) -> f64 {
+    if z < 1.0 {
+        series(z, &C_TAU2)
+    } else {
+        (z - 1.5 + 2.0 * libm::exp(-z) - 0.5 * libm::exp(-2.0 * z)) / (z * z * z)
+    }
+}
+
+/// (z²/2 − z + 1 − e^(−z))/z³: ∫₀ᵗ φ ds = t³·e_phi(γt) (⅙ at z = 0).
+#[inline]
+pub fn e_phi(z: f64) -> f64 {
+    if z < 1.0 {
+        series(z, &C_PHI)
+    } else {
+        (0.5 * z * z - z + 1.0 - libm::exp(-z)) / (z * z * z)
+    }
+}
+
+/// τ(t) = (1 − e^(−γt))/γ, s.
+#[inline]
+pub fn tau(gamma: f64, t: f64) -> f64 {
+    t * e1(gamma * t)
+}
+
+/// The time t (s) at which τ(t) = `tau`: −ln(1 − γτ)/γ, or [`NEVER`] when γτ ≥ 1 (the
+/// flight stops short of it).
+#[inline]
+pub fn t_of_tau(gamma: f64, tau: f64) -> f64 {
+    let u = gamma * tau;
+    if u >= 1.0 || tau == NEVER {
+        NEVER
+    } else if u == 0.0 {
+        tau
+    } else {
+        tau * (-libm::log1p(-u) / u)
+    }
+}
+
+/// Position and velocity after a flight of `dt` s under gravity `g` (mm/s², along −y) and
+/// drag `gamma` (1/s > 0).
+#[inline]
+pub fn fly(x: f64, y: f64, vx: f64, vy: f64, g: f64, gamma: f64, dt: f64) -> (f64, f64, f64, f64) {
+    let z = gamma * dt;
+    let e = libm::exp(-z);
+    let tau = dt * e1(z);
+    let phi = dt * dt * e2(z);
+    (
+        x + vx * tau,
+        y + vy * tau - g * phi,
+        vx * e,
+        vy * e - g * tau,
+    )
+}
+
+/// Position, velocity and acceleration along one axis after `s` s, starting at `p` with
+/// velocity `v`, under a constant acceleration `a` and drag `gamma`: (p, v, a) at s.
+#[inline]
+pub fn motion(p: f64, v: f64, a: f64, gamma: f64, s: f64) -> (f64, f64, f64) {
+    let z = gamma * s;
+    let e = libm::exp(-z);
+    let tau = s * e1(z);
+    let vs = v * e + a * tau;
+    (p + v * tau + a * s * s * e2(z), vs, a - gamma * vs)
+}
+
+/// Time (s) until the gap h(t) = h0 + vn·τ + an·φ first closes from above, under drag
+/// `gamma` > 0: the drag counterpart of [`crate::dynamics::plane_contact_time`], with the
+/// same conventions (h0 is clamped at 0; a touching gap that approaches, or is pressed
+/// shut at rest, closes now; one that opens waits for the next closing).
+pub fn gap_time(h0: f64, vn: f64, an: f64, gamma: f64) -> f64 {
+    let h0 = h0.max(0.0);
+    if an == 0.0 {
+        return if vn < 0.0 {
+            t_of_tau(gamma, h0 / -vn)
+        } else {
+            NEVER
+        };
+    }
+    if vn >= 0.0 && an > 0.0 {
+        // Moving away and pulled away: h′ = vn·e + an·τ ≥ 0 for ever.
+        return NEVER;
+    }
+    // h″ = (an − γ vn)·e^(−γt).
+    let bend0 = an - gamma * vn;
+    let mut end = NEVER;
+    if an > 0.0 {
+        // vn < 0, pulled away: the gap is least where h′ = 0, at e^(−γt) = an/(an − γvn).
+        let s_min = libm::log1p(-gamma * vn / an) / gamma;
+        let (h_min, _, _) = motion(h0, vn, an, gamma, s_min);
+        if h_min > 0.0 {
+            return NEVER;
+        }
+        end = s_min;
+    }
+    let mut s = 0.0;
+    for _ in 0..200 {
+        let (h, slope, _) = motion(h0, vn, an, gamma, s);
+        let e = libm::exp(-gamma * s);
+        let bend = bend0 * e;
+        if h <= 0.0 && (slope < 0.0 || (slope == 0.0 && bend < 0.0)) {
+            return s;
+        }
+        // h(s + u) ≥ h + slope·u − m·u²/2 for every u ≥ 0: |h″| only shrinks.
+        let m = (-bend).max(0.0);
+        let hp = h.max(0.0);
+        let disc = slope * slope + 2.0 * m * hp;
+        let step = if slope < 0.0 {
+            2.0 * hp / (-slope + disc.sqrt())
+        } else if m > 0.0 {
+            (slope + disc.sqrt()) / m
+        } else {
+            return NEVER;
+        };
+        let next = s + step;
+        if next == s || next > end {
+            return next.min(end);
+        }
+        s = next;
+    }
+    s
+}
+
+/// {t ≥ 0: p(t) ≥ `level`} for p(t) = p0 + v·τ − g·φ (g ≥ 0), as a closed interval (its end
+/// may be ∞), if not empty: the drag counterpart of the parabola's.
+pub fn at_least(p0: f64, v: f64, g: f64, gamma: f64, level: f64) -> Option<(f64, f64)> {
+    let start = if p0 >= level {
+        0.0
+    } else {
+        // Rising to the level: the gap level − p closes.
+        let t = gap_time(level - p0, -v, g, gamma);
+        if t == NEVER {
+            return None;
+        }
+        t
+    };
+    let (_, v_start, _) = motion(p0, v, -g, gamma, start);
+    let gap = if start == 0.0 { p0 - level } else { 0.0 };
+    let fall = gap_time(gap, v_start, -g, gamma);
+    Some((start, start + fall))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The functions of z against their direct formulas where those are accurate, and
+    /// against their limits at z → 0.
+    #[test]
+    fn series_match_the_closed_forms() {
+        for z in [0.3f64, 0.7, 0.999, 1.0, 1.001] {
+            let direct_e2 = (z - 1.0 + (-z).exp()) / (z * z);
+            assert!((e2(z) / direct_e2 - 1.0).abs() < 1e-13, "e2({z})");
+            let direct = (e1(z) - e1(2.0 * z)) / z;
+            assert!((e_tau_e(z) / direct - 1.0).abs() < 1e-13, "e_tau_e({z})");
+            let direct = (z - 1.5 + 2.0 * (-z).exp() - 0.5 * (-2.0 * z).exp()) / (z * z * z);
+            assert!((e_tau2(z) / direct - 1.0).abs() < 1e-12, "e_tau2({z})");
+            let direct = (0.5 * z * z - z + 1.0 - (-z).exp()) / (z * z * z);
+            assert!((e_phi(z) / direct - 1.0).abs() < 1e-12, "e_phi({z})");
+        }
+        assert_eq!(e2(0.0), 0.5);
+        assert_eq!(e_tau_e(0.0), 0.5);
+        assert!((e_tau2(0.0) - 1.0 / 3.0).abs() < 1e-16);
+        assert!((e_phi(0.0) - 1.0 / 6.0).abs() < 1e-16);
+        // Integrals by quadrature: ∫₀¹ τ e^(−γs) ds, ∫ τ², ∫ φ at γ = 2.
+        let (gamma, t) = (2.0, 1.0);
+        let n = 200_000;
+        let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
+        for k in 0..n {
+            let s = (k as f64 + 0.5) / n as f64 * t;
+            let ta = tau(gamma, s);
+            a += ta * (-gamma * s).exp();
+            b += ta * ta;
+            c += (s - ta) / gamma;
+        }
+        let h = t / n as f64;
+        assert!((a * h / (t * t * e_tau_e(gamma * t)) - 1.0).abs() < 1e-9);
+        assert!((b * h / (t * t * t * e_tau2(gamma * t)) - 1.0).abs() < 1e-9);
+        assert!((c * h / (t * t * t * e_phi(gamma * t)) - 1.0).abs() < 1e-9);
+    }
+
+    /// A flight under drag satisfies dv/dt = −g ŷ − γ v and dx/dt = v; two half flights
+    /// make one whole.
+    #[test]
+    fn flight_solves_the_equation_of_motion() {
+        let (g, gamma) = (700.0, 1.3);
+        let (x, y, vx, vy) = (10.0, 20.0, 150.0, 80.0);
+        let t = 0.37;
+        let eps = 1e-6;
+        let at = |s: f64| fly(x, y, vx, vy, g, gamma, s);
+        let (a, b) = (at(t - eps), at(t + eps));
+        let (_, _, wx, wy) = at(t);
+        assert!(((b.0 - a.0) / (2.0 * eps) - wx).abs() < 1e-6);
+        assert!(((b.1 - a.1) / (2.0 * eps) - wy).abs() < 1e-6);
+        assert!(((b.2 - a.2) / (2.0 * eps) + gamma * wx).abs() < 1e-5);
+        assert!(((b.3 - a.3) / (2.0 * eps) + g + gamma * wy).abs() < 1e-5);
+        let half = at(t / 2.0);
+        let whole = fly(half.0, half.1, half.2, half.3, g, gamma, t / 2.0);
+        let full = at(t);
+        for (u, v) in [
+            (whole.0, full.0),
+            (whole.1, full.1),
+            (whole.2, full.2),
+            (whole.3, full.3),
+        ] {
+            assert!((u - v).abs() < 1e-12 * (1.0 + v.abs()), "{u} vs {v}");
+        }
+        // γ → 0: the parabola.
+        let p = fly(x, y, vx, vy, g, 1e-12, t);
+        let q = crate::dynamics::fly(x, y, vx, vy, g, t);
+        for (u, v) in [(p.0, q.0), (p.1, q.1), (p.2, q.2), (p.3, q.3)] {
+            assert!((u - v).abs() < 1e-9, "{u} vs {v}");
+        }
+    }
+
+    /// Contact times land on a zero of the gap, are the first zero (a fine scan finds none
+    /// earlier), and agree with the parabola's as γ → 0.
+    #[test]
+    fn gap_time_finds_the_first_closing() {
+        let gamma = 2.0;
+        let cases = [
+            (10.0, -50.0, -700.0),  // falling onto a floor
+            (10.0, 100.0, -700.0),  // thrown up, comes back
+            (0.0, 100.0, -700.0),   // leaving the floor: back after the hop
+            (10.0, -400.0, 700.0),  // towards a ceiling, pulled away: reaches it
+            (10.0, -100.0, 700.0),  // … does not
+            (10.0, -100.0, 0.0),    // vertical wall: linear in τ
+            (10.0, -10.0, 0.0),     // … stops 5 mm short
+            (5.0, -3000.0, -100.0), // faster than terminal speed (convex gap)
+        ];
+        for (h0, vn, an) in cases {
+            let t = gap_time(h0, vn, an, gamma);
+            // Scan for the first sign change.
+            let n = 100_000;
+            let mut first = NEVER;
+            for k in 1..=n {
+                let s = k as f64 * 4.0 / n as f64;
+                if motion(h0, vn, an, gamma, s).0 <= 0.0 {
+                    first = s;
+                    break;
+                }
+            }
+            if first == NEVER {
+                assert_eq!(t, NEVER, "{h0} {vn} {an}: found {t}");
+                continue;
+            }
+            assert!(
+                (t - first).abs() <= 4.0 / n as f64,
+                "{h0} {vn} {an}: {t} vs {first}"
+            );
+            let (h, _, _) = motion(h0, vn, an, gamma, t);
+            assert!(h.abs() < 1e-9, "{h0} {vn} {an}: h = {h}");
+        }
+        // Pressed shut at rest closes now; touching and opening waits for the fall.
+        assert_eq!(gap_time(0.0, 0.0, -700.0, gamma), 0.0);
+        assert!(gap_time(0.0, 10.0, -700.0, gamma) > 0.0);
+        // γ → 0: the parabola's root.
+        let t = gap_time(10.0, 100.0, -700.0, 1e-9);
+        let p = crate::dynamics::plane_contact_time(10.0, 100.0, -700.0);
+        assert!((t / p - 1.0).abs() < 1e-8, "{t} vs {p}");
+    }
+
+    #[test]
+    fn tau_maps_back_to_time() {
+        for (gamma, t) in [(1.0, 1e-9), (1.0, 0.3), (5.0, 2.0), (1e-3, 1.0)] {
+            let back = t_of_tau(gamma, tau(gamma, t));
+            assert!((back / t - 1.0).abs() < 1e-12, "{gamma} {t}: {back}");
+        }
+        assert_eq!(t_of_tau(2.0, 0.5), NEVER);
+        assert_eq!(t_of_tau(2.0, NEVER), NEVER);
+    }
+
+    #[test]
+    fn at_least_brackets_the_flight_above_a_level() {
+        let (g, gamma) = (700.0, 1.5);
+        // Thrown up from 0 at 200 mm/s: above 5 mm between the two crossings.
+        let (a, b) = at_least(0.0, 200.0, g, gamma, 5.0).expect("reaches 5 mm");
+        assert!(a > 0.0 && b > a);
+        assert!((motion(0.0, 200.0, -g, gamma, a).0 - 5.0).abs() < 1e-9);
+        assert!((motion(0.0, 200.0, -g, gamma, b).0 - 5.0).abs() < 1e-9);
+        // Never that high.
+        assert_eq!(at_least(0.0, 20.0, g, gamma, 5.0), None);
+        // Starting above: from now until the fall through it.
+        let (a, b) = at_least(10.0, 0.0, g, gamma, 5.0).expect("above");
+        assert_eq!(a, 0.0);
+        assert!((motion(10.0, 0.0, -g, gamma, b).0 - 5.0).abs() < 1e-9);
+        // No gravity: a bounded flight that stops at p0 + v/γ.
+        assert_eq!(at_least(0.0, 15.0, 0.0, gamma, 10.0 + 1e-9), None);
+        assert!(at_least(0.0, 15.0, 0.0, gamma, 9.9).is_some_and(|(_, b)| b == NEVER));
+    }
+}
