@@ -6,7 +6,9 @@ mod common;
 
 use common::{box_gas, run_checked};
 use grainbox_core::effects::LocalKind;
-use grainbox_core::{BaseModel, Gravity, ParamKey, Setting, SimParams, Simulation, TopModel};
+use grainbox_core::{
+    BaseModel, Gravity, ParamKey, RunEnd, Setting, SimParams, Simulation, TopModel,
+};
 
 const EVENTS: u64 = 1_000_000;
 
@@ -421,5 +423,26 @@ fn one_guard_off_with_strongly_inelastic_grains_keeps_time_moving() {
             eprintln!("tc = {tc}, v_el = {v_el}, alpha = {alpha}");
             run_checked(&mut sim, 300_000, 3);
         }
+    }
+}
+
+/// The experiment's gas on its real base, a 45 Hz piston with α_b = 0.7: disks come to
+/// rest on the piston and are left behind when it decelerates faster than gravity. A
+/// disk that lands at that very instant was once held (the push, g − ω²y_p, is ±1e-9 g
+/// there from the phase's round-off), released at once, landed again: a stall at
+/// t = 38.5 s (seed 1) in 26 001 events at one instant. Now the piston must push by more
+/// than `HOLD_PUSH`·g to hold a disk.
+#[test]
+fn disks_landing_on_the_piston_as_it_lets_go_keep_time_moving() {
+    let p = SimParams {
+        base: BaseModel::Piston,
+        alpha_b: 0.7,
+        ..SimParams::default()
+    };
+    for seed in [1, 2] {
+        let mut sim = Simulation::new(p, seed).expect("valid");
+        let end = sim.run(60.0, 20_000_000, &mut grainbox_core::NoSampler);
+        assert_eq!(end, RunEnd::Time, "seed {seed}: {:?}", sim.stall());
+        assert!(sim.validate().is_clean(), "{:?}", sim.validate());
     }
 }

@@ -11,6 +11,13 @@ use crate::flight::Flight;
 use crate::geometry::{Plane, RADIUS, Rect};
 use crate::params::{BaseModel, SimParams};
 
+/// Fraction of gravity by which a piston must still push up for a disk to come to rest
+/// on it. At the moment it leaves its disks behind (the push crosses 0) the push is only
+/// known to the round-off of the piston's phase (~1e-9 g after 64 s at 45 Hz): a disk
+/// brought to rest there would be released at once and could land again at the same
+/// instant, for ever.
+pub const HOLD_PUSH: f64 = 1e-6;
+
 /// The base model of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Base {
@@ -194,7 +201,7 @@ impl LocalEffect for Base {
     }
 
     /// The elastic floor holds a disk at rest; the piston too while it pushes (its
-    /// deceleration below g); the thermal wall never.
+    /// deceleration below g, by more than [`HOLD_PUSH`]); the thermal wall never.
     fn rest_contact(
         &self,
         _x: f64,
@@ -207,7 +214,7 @@ impl LocalEffect for Base {
         if matches!(self, Self::Thermal { .. }) || y - RADIUS - self.height(now) > touch {
             return RestContact::None;
         }
-        if self.push(g, now) > 0.0 {
+        if self.push(g, now) > HOLD_PUSH * g {
             RestContact::Holds((0.0, 1.0))
         } else {
             RestContact::Forbids
