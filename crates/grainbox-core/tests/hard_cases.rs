@@ -278,7 +278,7 @@ fn inelastic_pile_at_rest_costs_no_events() {
     let end = sim.run(5.0, 1_000_000, &mut grainbox_core::NoSampler);
     assert_eq!(
         end,
-        grainbox_core::RunEnd::Time,
+        RunEnd::Time,
         "settling: only {} s ({:?})",
         sim.time(),
         sim.counters()
@@ -286,7 +286,7 @@ fn inelastic_pile_at_rest_costs_no_events() {
     assert!(sim.resting() >= 490, "{} at rest", sim.resting());
     let before = sim.counters().total();
     let end = sim.run(10.0, 1_000_000, &mut grainbox_core::NoSampler);
-    assert_eq!(end, grainbox_core::RunEnd::Time, "{:?}", sim.counters());
+    assert_eq!(end, RunEnd::Time, "{:?}", sim.counters());
     let at_rest = sim.counters().total() - before;
     // At most 4 events per disk per simulated second on average (measured: 1.03).
     assert!(
@@ -389,7 +389,7 @@ fn live_changes_under_stress() {
             v.is_clean(),
             "{chunk} events after {key}={value}, from t = {t0}: {v:?} ({end:?})"
         );
-        if end == grainbox_core::RunEnd::Idle {
+        if end == RunEnd::Idle {
             // All at rest on a fixed floor: a change later sets them flying again.
             assert_eq!(sim.resting(), sim.len());
         }
