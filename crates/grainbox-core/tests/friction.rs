@@ -331,3 +331,24 @@ fn hard_cases_hold_with_friction_on() {
     sim.set(ParamKey::Alpha, 0.3).expect("valid");
     run_checked(&mut sim, 50_000, 2);
 }
+
+/// A disk riding up on a piston that decelerates faster than gravity but slower than
+/// gravity plus drag (g < ω²·y_p < g + γ·v_y) is still pressed onto it by the drag: the
+/// contact must see that push (and the hop guard lift the disk), not loop at one instant
+/// with no push at all (it stalled the experiment on a piston with γ = 0.3 /s).
+#[test]
+fn drag_presses_a_disk_onto_a_decelerating_piston() {
+    let p = SimParams {
+        lx: 50.0,
+        ly: 100.0,
+        base: BaseModel::Piston,
+        alpha_b: 0.7,
+        friction: 50.0,
+        ..SimParams::default()
+    };
+    let vp = p.amp * 2.0 * std::f64::consts::PI * p.freq;
+    let mut sim = Simulation::from_disks(p, 1, &[(25.0, 0.5 + 1e-12, 0.0, vp)]).expect("valid");
+    let end = sim.run(0.2, 10_000_000, &mut grainbox_core::NoSampler);
+    assert_eq!(end, RunEnd::Time, "{:?} {:?}", sim.stall(), sim.counters());
+    assert!(sim.validate().is_clean(), "{:?}", sim.validate());
+}

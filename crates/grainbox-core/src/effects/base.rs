@@ -164,20 +164,23 @@ impl LocalEffect for Base {
             }),
             Self::Piston(piston) => {
                 let gap = y - RADIUS - piston.height(now);
-                let push = g + piston.acceleration(now);
+                // How hard the disk is pressed onto the piston: gravity and the piston's
+                // acceleration, and under drag γ·v_y (drag slows a rising disk more than
+                // gravity alone: it presses it onto a piston that decelerates faster than
+                // g). The gap's curvature is −push, as the search sees it.
+                let push = if gamma == 0.0 {
+                    g + piston.acceleration(now)
+                } else {
+                    g + piston.acceleration(now) + gamma * vy
+                };
                 let vp = piston.velocity(now);
                 let rel = vy - vp;
                 // Not touching (a time to look again), or moving away (the search's own
-                // test, with its gap's curvature: drag adds γ·v_y): nothing happens.
+                // test): nothing happens.
                 let flight = Flight { g, gamma };
                 let curvature = flight.vertical_acceleration_bound(vy) + piston.max_acceleration();
-                let bend = if gamma == 0.0 {
-                    -push
-                } else {
-                    -push - gamma * vy
-                };
                 if !closes(
-                    (gap - PISTON_TOLERANCE, rel, bend),
+                    (gap - PISTON_TOLERANCE, rel, -push),
                     curvature,
                     PISTON_TOLERANCE,
                 ) {
