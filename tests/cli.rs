@@ -407,3 +407,60 @@ fn the_cli_doc_describes_every_parameter_key() {
         );
     }
 }
+
+/// `--window S` writes one row of windows.csv per S simulated seconds, contiguous, the
+/// last one closed at the end of the run; `--window 0` is refused.
+#[test]
+fn run_writes_one_row_per_window() {
+    let dir = out_dir("windows");
+    let out = dir.join("run");
+    grainbox_ok(&[
+        "run",
+        "--scene",
+        "equilibrium",
+        "--time",
+        "3",
+        "--window",
+        "1",
+        "--grid",
+        "20",
+        "--out",
+        arg(&out),
+    ]);
+    let csv = std::fs::read_to_string(out.join("windows.csv")).expect("windows.csv");
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some(
+            "t_start,t_end,cells,symmetry,side_flow_left,side_flow_right,intensity,intensity_err,turn"
+        )
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            l.split(',')
+                .enumerate()
+                .filter(|(k, _)| *k != 4 && *k != 5)
+                .map(|(_, v)| v.parse().expect("a number"))
+                .collect()
+        })
+        .collect();
+    assert_eq!(rows.len(), 3, "{csv}");
+    for (k, r) in rows.iter().enumerate() {
+        assert!(
+            (r[0] - k as f64).abs() < 1e-9 && (r[1] - (k + 1) as f64).abs() < 1e-9,
+            "{r:?}"
+        );
+        let turn = r[6];
+        assert!(turn.is_nan() || (-1.0..=1.0).contains(&turn), "{r:?}");
+    }
+    let bad = grainbox(&[
+        "run",
+        "--time",
+        "1",
+        "--window",
+        "0",
+        "--out",
+        arg(&dir.join("bad")),
+    ]);
+    assert_eq!(bad.status.code(), Some(2), "{bad:?}");
+}

@@ -19,6 +19,7 @@ mod samplers;
 mod scenes;
 mod snapshot;
 mod sweep;
+mod windows;
 
 use std::process::ExitCode;
 

@@ -13,8 +13,9 @@ use super::args::{self, FieldFlags, Setting, apply};
 use super::fields_out::{Pair, convection_json, fields_json};
 use super::maps_png::write_pngs;
 use super::samplers::RunSampler;
+use super::windows::WindowSampler;
 use grainbox_core::effects::LocalKind;
-use grainbox_core::{Scene, Simulation};
+use grainbox_core::{NoSampler, Scene, Simulation};
 use grainbox_measure::analysis::convection;
 use grainbox_measure::fields::FieldSampler;
 
@@ -56,6 +57,11 @@ pub struct RunArgs {
     /// Output directory (created if missing).
     #[arg(long)]
     pub out: PathBuf,
+    /// Also analyse each successive window of this many simulated s on its own, into
+    /// windows.csv (rolls, symmetry, wall flows, which way a single roll turns): for long
+    /// runs whose flow changes.
+    #[arg(long, value_parser = args::positive)]
+    pub window: Option<f64>,
 }
 
 /// Runs `grainbox run`.
@@ -86,13 +92,23 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let bin = 5.0f64.min(params.ly / 20.0);
     let mut sampler = RunSampler::new(&sim, args.series_dt, args.sample_dt, bin);
     let mut field_sampler = FieldSampler::new(&sim, args.fields.config());
+    let mut windows = args
+        .window
+        .map(|s| WindowSampler::new(&sim, args.fields.config(), s));
     let t0 = sim.time();
 
     let clock = Instant::now();
     {
+        let mut fields_and_windows = Pair {
+            a: &mut field_sampler,
+            b: match &mut windows {
+                Some(w) => w,
+                None => &mut NoSampler,
+            },
+        };
         let mut both = Pair {
             a: &mut sampler,
-            b: &mut field_sampler,
+            b: &mut fields_and_windows,
         };
         let end = match (args.time, args.events) {
             (Some(t), _) => sim.run(t0 + t, u64::MAX, &mut both),
@@ -163,6 +179,10 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let text = serde_json::to_string_pretty(&summary).map_err(|e| CliError::Io(e.to_string()))?;
     std::fs::write(args.out.join("summary.json"), text + "\n")?;
 
+    if let Some(w) = &mut windows {
+        w.finish(&sim);
+        w.write(&args.out)?;
+    }
     let mut csv = std::io::BufWriter::new(std::fs::File::create(args.out.join("series.csv"))?);
     writeln!(
         csv,
