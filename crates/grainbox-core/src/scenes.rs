@@ -31,6 +31,18 @@ pub const V0_SCAN_V0SQ: &[f64] = &[2.0e4, 5.0e4, 1.0e5, 1.5e5, 2.5e5];
 /// The g_eff values (mm/s²) of the `v0-scan` sweep.
 pub const V0_SCAN_G: &[f64] = &[150.0, 350.0, 1000.0];
 
+/// Friction rate of the `*-rolling` scenes, 1/s: beads rolling on the plate. An estimate,
+/// not a measurement of this setup: a rolling-resistance coefficient μ_r ~ 1e-3 to 1e-2
+/// (steel on a polymer plate) decelerates a bead by μ_r·g ≈ 10–100 mm/s², which at the
+/// beads' typical 300 mm/s is a linear rate of 0.03–0.3 /s; the upper end. (Fitting γ to
+/// the experiment's T_max/v0² instead asks for γ ≈ 12 /s, which piles the gas into a dense
+/// layer on the piston, unlike the experiment: docs/accuracy-and-effects.md.)
+pub const ROLLING_FRICTION: f64 = 0.3;
+
+/// Bead-piston restitution of the `*-rolling` scenes: the piston is Plexiglas, taken as
+/// dissipative as the polycarbonate walls (α_w = 0.7); not measured.
+pub const ROLLING_ALPHA_B: f64 = 0.7;
+
 /// A box of the paper's width series: `lx` mm wide with 2.78 layers at rest
 /// (N·σ/lx = 2.78: N = 500, 1000, 2000, 4000 for lx = 180 … 1440 mm), otherwise the
 /// experiment's parameters.
@@ -100,6 +112,33 @@ pub fn all() -> Vec<Scene> {
              cell). A small change of shape changes the flow a lot: look for one roll \
              instead of two.",
             SimParams {
+                wall_angle: 12.0,
+                ly: 300.0,
+                ..base
+            },
+        ),
+        scene(
+            "experiment-rolling",
+            "The experiment's own conditions: the beads are shaken by the real base, a \
+             piston at 45 Hz and 1.85 mm (α_b = 0.7), and roll on the plate, which slows \
+             them between collisions (friction γ = 0.3 /s). Compare with `experiment`, \
+             the paper's simulation model.",
+            SimParams {
+                base: BaseModel::Piston,
+                alpha_b: ROLLING_ALPHA_B,
+                friction: ROLLING_FRICTION,
+                ..base
+            },
+        ),
+        scene(
+            "inclined-walls-rolling",
+            "Fig. 2B under the experiment's own conditions (piston, rolling friction): does \
+             the single roll of the experiment appear, and does it turn both ways in a long \
+             run?",
+            SimParams {
+                base: BaseModel::Piston,
+                alpha_b: ROLLING_ALPHA_B,
+                friction: ROLLING_FRICTION,
                 wall_angle: 12.0,
                 ly: 300.0,
                 ..base
