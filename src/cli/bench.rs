@@ -56,10 +56,11 @@ pub struct CoreArgs {
 }
 
 /// The measurements of `bench core`, in order.
-const MEASUREMENTS: [&str; 6] = [
+const MEASUREMENTS: [&str; 7] = [
     "dense",
     "paper",
     "experiment",
+    "experiment-friction",
     "dense-1e3",
     "dense-1e5",
     "queue",
@@ -190,6 +191,14 @@ fn core(span: Span, only: Option<&str>) -> Result<(), CliError> {
     if wanted("experiment") {
         let mut sim = new(SimParams::default())?;
         row("experiment N=1000 lx=175", &measure(&mut sim, span));
+    }
+    if wanted("experiment-friction") {
+        // Exact friction at γ = 1/s (the price of the effect: compare with `experiment`).
+        let mut sim = new(SimParams {
+            friction: 1.0,
+            ..SimParams::default()
+        })?;
+        row("experiment, exact friction γ=1/s", &measure(&mut sim, span));
     }
     let (mut m3, mut m5) = (None, None);
     if wanted("dense-1e3") {

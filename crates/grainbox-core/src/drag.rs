@@ -68,6 +68,8 @@ fn series(z: f64, c: &[f64; TERMS]) -> f64 {
         6
     } else if z < 0.03 {
         10
+    } else if z < 0.2 {
+        14
     } else {
         TERMS
     };
@@ -118,6 +120,21 @@ pub fn e_phi(z: f64) -> f64 {
     }
 }
 
+/// (e^(−z), e1(z), e2(z)) at once: below z = 1 from the series of e2 alone
+/// (e1 = 1 − z·e2, e^(−z) = 1 − z·e1: no transcendental function, no cancellation), above
+/// from exp.
+#[inline(always)]
+pub fn factors(z: f64) -> (f64, f64, f64) {
+    if z < 1.0 {
+        let f2 = series(z, &C_E2);
+        let f1 = 1.0 - z * f2;
+        (1.0 - z * f1, f1, f2)
+    } else {
+        let e = libm::exp(-z);
+        ((e), (1.0 - e) / z, (z - 1.0 + e) / (z * z))
+    }
+}
+
 /// τ(t) = (1 − e^(−γt))/γ, s.
 #[inline]
 pub fn tau(gamma: f64, t: f64) -> f64 {
@@ -142,10 +159,9 @@ pub fn t_of_tau(gamma: f64, tau: f64) -> f64 {
 /// drag `gamma` (1/s > 0).
 #[inline]
 pub fn fly(x: f64, y: f64, vx: f64, vy: f64, g: f64, gamma: f64, dt: f64) -> (f64, f64, f64, f64) {
-    let z = gamma * dt;
-    let e = libm::exp(-z);
-    let tau = dt * e1(z);
-    let phi = dt * dt * e2(z);
+    let (e, f1, f2) = factors(gamma * dt);
+    let tau = dt * f1;
+    let phi = dt * dt * f2;
     (
         x + vx * tau,
         y + vy * tau - g * phi,
@@ -158,11 +174,10 @@ pub fn fly(x: f64, y: f64, vx: f64, vy: f64, g: f64, gamma: f64, dt: f64) -> (f6
 /// velocity `v`, under a constant acceleration `a` and drag `gamma`: (p, v, a) at s.
 #[inline]
 pub fn motion(p: f64, v: f64, a: f64, gamma: f64, s: f64) -> (f64, f64, f64) {
-    let z = gamma * s;
-    let e = libm::exp(-z);
-    let tau = s * e1(z);
+    let (e, f1, f2) = factors(gamma * s);
+    let tau = s * f1;
     let vs = v * e + a * tau;
-    (p + v * tau + a * s * s * e2(z), vs, a - gamma * vs)
+    (p + v * tau + a * s * s * f2, vs, a - gamma * vs)
 }
 
 /// Time (s) until the gap h(t) = h0 + vn·τ + an·φ first closes from above, under drag
@@ -359,6 +374,16 @@ mod tests {
         let t = gap_time(10.0, 100.0, -700.0, 1e-9);
         let p = crate::dynamics::plane_contact_time(10.0, 100.0, -700.0);
         assert!((t / p - 1.0).abs() < 1e-8, "{t} vs {p}");
+    }
+
+    #[test]
+    fn factors_agree_with_exp() {
+        for z in [0.0f64, 1e-6, 5e-4, 0.01, 0.1, 0.5, 0.99, 1.0, 3.0] {
+            let (e, f1, f2) = factors(z);
+            assert!((e - (-z).exp()).abs() < 2e-16, "e at {z}");
+            assert!((f1 / e1(z) - 1.0).abs() < 4e-16, "e1 at {z}");
+            assert!((f2 / e2(z) - 1.0).abs() < 4e-16, "e2 at {z}");
+        }
     }
 
     #[test]

@@ -8,7 +8,8 @@
 
 use crate::cells::NONE;
 use crate::disk::{CellSide, Disk, EventKind, NextEvent};
-use crate::dynamics::{Found, NEVER, plane_contact_time};
+use crate::drag;
+use crate::dynamics::{Found, NEVER, pair_contact_time, plane_contact_time};
 use crate::effects::RestingPair;
 use crate::effects::Slot;
 use crate::flight::Flight;
@@ -53,33 +54,58 @@ impl Simulation {
         (self.now + best, side)
     }
 
-    /// [`Simulation::crossing`] for any flight (under drag: vertical edges are linear in
-    /// τ, horizontal ones a root search).
+    /// [`Simulation::crossing`] under drag. The vertical edges are linear in τ (one
+    /// logarithm); the height is unimodal (it rises to one apex, then falls), so a
+    /// horizontal edge can only be crossed before the vertical one if the apex (or the
+    /// height at that time) is past it: only then is its root searched for.
     fn crossing_by(&self, d: &Disk, flight: Flight) -> (f64, CellSide) {
         let (cx, cy) = self.grid.coords(d.cell as usize);
         let (x_lo, x_hi) = self.grid.col_span(cx);
         let (y_lo, y_hi) = self.grid.row_span(cy);
+        let (g, gamma) = (flight.g, flight.gamma);
         let mut best = NEVER;
         let mut side = CellSide::Up;
-        let mut edge = |t: f64, s: CellSide| {
-            if t < best {
-                best = t;
-                side = s;
-            }
-        };
         if d.vx > 0.0 && x_hi < f64::INFINITY {
-            edge(flight.plane_time(x_hi - d.x, -d.vx, 0.0), CellSide::Right);
+            best = flight.plane_time(x_hi - d.x, -d.vx, 0.0);
+            side = CellSide::Right;
         } else if d.vx < 0.0 && x_lo > f64::NEG_INFINITY {
-            edge(flight.plane_time(d.x - x_lo, d.vx, 0.0), CellSide::Left);
+            best = flight.plane_time(d.x - x_lo, d.vx, 0.0);
+            side = CellSide::Left;
         }
-        if y_hi < f64::INFINITY {
-            edge(flight.plane_time(y_hi - d.y, -d.vy, flight.g), CellSide::Up);
+        if y_hi < f64::INFINITY && d.vy > 0.0 {
+            // The highest point before `best`: the apex (v_y = 0 at e^(−γt) = g/(g + γv_y)).
+            let apex = if g > 0.0 {
+                libm::log1p(gamma * d.vy / g) / gamma
+            } else {
+                NEVER
+            };
+            let reach = if apex.min(best) < NEVER {
+                flight.motion_y(d.y, d.vy, apex.min(best)).0
+            } else {
+                d.y + d.vy / gamma
+            };
+            if reach >= y_hi {
+                let t = flight.plane_time(y_hi - d.y, -d.vy, g);
+                if t < best {
+                    best = t;
+                    side = CellSide::Up;
+                }
+            }
         }
         if y_lo > f64::NEG_INFINITY {
-            edge(
-                flight.plane_time(d.y - y_lo, d.vy, -flight.g),
-                CellSide::Down,
-            );
+            // The lowest point before `best` is at one of its ends.
+            let low = if best < NEVER {
+                flight.motion_y(d.y, d.vy, best).0
+            } else {
+                f64::NEG_INFINITY
+            };
+            if low <= y_lo {
+                let t = flight.plane_time(d.y - y_lo, d.vy, -g);
+                if t < best {
+                    best = t;
+                    side = CellSide::Down;
+                }
+            }
         }
         (self.now + best, side)
     }
@@ -159,30 +185,90 @@ impl Simulation {
         e: &mut NextEvent,
     ) {
         let flight = self.effects.flight();
+        if flight.gamma != 0.0 {
+            self.pairs_dragged(i, d, cols, rows, e, flight);
+            if self.n_resting > 0 {
+                self.resting_pairs(d, cols, rows, e);
+            }
+            return;
+        }
         let now = self.now;
         let mut best = e.t - now;
+        self.flying_in(i, cols, rows, |j, o| {
+            let (ox, oy, ovx, ovy) = flight.fly(o.x, o.y, o.vx, o.vy, now - o.t);
+            let t = flight.pair_time(ox - d.x, oy - d.y, ovx - d.vx, ovy - d.vy);
+            if t < best {
+                best = t;
+                e.t = now + t;
+                e.kind = EventKind::Pair;
+                e.partner = j;
+                e.partner_count = o.count;
+            }
+        });
+        if self.n_resting > 0 {
+            self.resting_pairs(d, cols, rows, e);
+        }
+    }
+
+    /// Calls `f(j, disk j)` for every disk in flight in columns `cols`, rows `rows`, other
+    /// than disk `i`.
+    #[inline(always)]
+    fn flying_in(
+        &self,
+        i: usize,
+        cols: (usize, usize),
+        rows: (usize, usize),
+        mut f: impl FnMut(u32, &Disk),
+    ) {
         for row in rows.0..=rows.1 {
             for col in cols.0..=cols.1 {
                 let mut j = self.grid.head[row * self.grid.nx + col];
                 while j != NONE {
                     let o = &self.disks[j as usize];
                     if j as usize != i {
-                        let (ox, oy, ovx, ovy) = flight.fly(o.x, o.y, o.vx, o.vy, now - o.t);
-                        let t = flight.pair_time(ox - d.x, oy - d.y, ovx - d.vx, ovy - d.vy);
-                        if t < best {
-                            best = t;
-                            e.t = now + t;
-                            e.kind = EventKind::Pair;
-                            e.partner = j;
-                            e.partner_count = o.count;
-                        }
+                        f(j, o);
                     }
                     j = o.next;
                 }
             }
         }
-        if self.n_resting > 0 {
-            self.resting_pairs(d, cols, rows, e);
+    }
+
+    /// [`Simulation::pairs`] under drag: the pairs' roots are compared in τ (the same
+    /// order as in time), and only the earliest is mapped back to time.
+    fn pairs_dragged(
+        &self,
+        i: usize,
+        d: &Disk,
+        cols: (usize, usize),
+        rows: (usize, usize),
+        e: &mut NextEvent,
+        flight: Flight,
+    ) {
+        let (now, gamma) = (self.now, flight.gamma);
+        // Roots at τ ≥ 1/γ are never reached.
+        let mut best = if e.t < NEVER {
+            drag::tau(gamma, e.t - now).min(1.0 / gamma)
+        } else {
+            1.0 / gamma
+        };
+        let mut found = None;
+        self.flying_in(i, cols, rows, |j, o| {
+            let (ox, oy, ovx, ovy) = flight.fly(o.x, o.y, o.vx, o.vy, now - o.t);
+            let tau = pair_contact_time(ox - d.x, oy - d.y, ovx - d.vx, ovy - d.vy, 1.0);
+            if tau < best {
+                best = tau;
+                found = Some((j, o.count));
+            }
+        });
+        if let Some((j, count)) = found {
+            let t = now + drag::t_of_tau(gamma, best);
+            if t < e.t {
+                e.t = t;
+                e.kind = EventKind::Pair;
+                e.partner = j;
+                e.partner_count = count;
+            }
         }
     }
 

@@ -43,7 +43,11 @@ fn scripted_run(seed: u64) -> u64 {
 /// of a 1 ms ticker. With `friction_dt = 1e-3` (the old ticker) the old hash comes out
 /// unchanged, and runs without friction keep their hashes and observables bit for bit
 /// (checked on the experiment, paper, piston, pile and dense scenes against 7592cf4).
-const GOLDEN: u64 = 0x8478_3181_e067_64ed;
+/// Changed again within issue 14 (was 0x8478_3181_e067_64ed): under drag the pairs'
+/// roots are compared in τ and one time is computed for the earliest, and flights use
+/// series for the drag factors below γt = 1: the same trajectories to rounding, other
+/// last bits.
+const GOLDEN: u64 = 0xc75e_feb9_c71a_a1eb;
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
