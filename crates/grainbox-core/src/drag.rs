@@ -197,8 +197,6 @@ pub fn gap_time(h0: f64, vn: f64, an: f64, gamma: f64) -> f64 {
         // Moving away and pulled away: h′ = vn·e + an·τ ≥ 0 for ever.
         return NEVER;
     }
-    // h″ = (an − γ vn)·e^(−γt).
-    let bend0 = an - gamma * vn;
     let mut end = NEVER;
     if an > 0.0 {
         // vn < 0, pulled away: the gap is least where h′ = 0, at e^(−γt) = an/(an − γvn).
@@ -211,9 +209,8 @@ pub fn gap_time(h0: f64, vn: f64, an: f64, gamma: f64) -> f64 {
     }
     let mut s = 0.0;
     for _ in 0..200 {
-        let (h, slope, _) = motion(h0, vn, an, gamma, s);
-        let e = libm::exp(-gamma * s);
-        let bend = bend0 * e;
+        // h″ = an − γ·h′ = (an − γ·vn)·e^(−γs).
+        let (h, slope, bend) = motion(h0, vn, an, gamma, s);
         if h <= 0.0 && (slope < 0.0 || (slope == 0.0 && bend < 0.0)) {
             return s;
         }

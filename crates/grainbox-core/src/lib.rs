@@ -29,6 +29,7 @@ mod changes;
 pub mod counters;
 pub mod disk;
 pub mod drag;
+mod drag_frame;
 pub mod dynamics;
 pub mod effects;
 pub mod flight;

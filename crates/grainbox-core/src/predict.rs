@@ -9,6 +9,7 @@
 use crate::cells::NONE;
 use crate::disk::{CellSide, Disk, EventKind, NextEvent};
 use crate::drag;
+use crate::drag_frame::DragFrame;
 use crate::dynamics::{Found, NEVER, pair_contact_time, plane_contact_time};
 use crate::effects::RestingPair;
 use crate::effects::Slot;
@@ -253,14 +254,25 @@ impl Simulation {
             1.0 / gamma
         };
         let mut found = None;
-        self.flying_in(i, cols, rows, |j, o| {
-            let (ox, oy, ovx, ovy) = flight.fly(o.x, o.y, o.vx, o.vy, now - o.t);
+        let mut test = |j: u32, (ox, oy, ovx, ovy): (f64, f64, f64, f64), count: u32| {
             let tau = pair_contact_time(ox - d.x, oy - d.y, ovx - d.vx, ovy - d.vy, 1.0);
             if tau < best {
                 best = tau;
-                found = Some((j, o.count));
+                found = Some((j, count));
             }
-        });
+        };
+        if DragFrame::usable(flight) {
+            self.drag_frame
+                .with(flight, now, self.disks.len(), |frame| {
+                    self.flying_in(i, cols, rows, |j, o| {
+                        test(j, frame.fly(j as usize, o), o.count);
+                    });
+                });
+        } else {
+            self.flying_in(i, cols, rows, |j, o| {
+                test(j, flight.fly(o.x, o.y, o.vx, o.vy, now - o.t), o.count);
+            });
+        }
         if let Some((j, count)) = found {
             let t = now + drag::t_of_tau(gamma, best);
             if t < e.t {

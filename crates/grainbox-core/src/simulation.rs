@@ -4,6 +4,7 @@ use crate::calendar::CalendarQueue;
 use crate::cells::{CellGrid, NONE};
 use crate::counters::EventCounters;
 use crate::disk::{CellSide, Disk, EventKind, NextEvent};
+use crate::drag_frame::DragFrame;
 use crate::dynamics::NEVER;
 use crate::effects::{Effects, LocalKind, PendingChange, PerLocalKind, Touch};
 use crate::geometry::{BoxGeometry, RADIUS};
@@ -116,6 +117,8 @@ pub struct Simulation {
     pub(super) release_next: f64,
     /// What the stall detector found, if it stopped a run.
     pub(super) stall: Option<Stall>,
+    /// Factors that fly neighbours to now under drag (`drag_frame.rs`).
+    pub(super) drag_frame: DragFrame,
 }
 
 impl Simulation {
@@ -150,6 +153,7 @@ impl Simulation {
             n_resting: 0,
             release_next: NEVER,
             stall: None,
+            drag_frame: DragFrame::default(),
         };
         sim.rebuild();
         Ok(sim)

@@ -46,8 +46,11 @@ fn scripted_run(seed: u64) -> u64 {
 /// Changed again within issue 14 (was 0x8478_3181_e067_64ed): under drag the pairs'
 /// roots are compared in τ and one time is computed for the earliest, and flights use
 /// series for the drag factors below γt = 1: the same trajectories to rounding, other
-/// last bits.
-const GOLDEN: u64 = 0xc75e_feb9_c71a_a1eb;
+/// last bits. Changed a third time within issue 14 (was 0xc75e_feb9_c71a_a1eb): the
+/// neighbours of a disk are flown under drag on one shared decay clock (`drag_frame.rs`:
+/// e^(−γ(t−s₀)) kept per disk, s₀ the last multiple of 1/γ, instead of one exponential
+/// per flight), again the same trajectories to rounding.
+const GOLDEN: u64 = 0x86c6_f441_a3c5_36d8;
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
