@@ -160,8 +160,20 @@ pub fn t_of_tau(gamma: f64, tau: f64) -> f64 {
 #[inline]
 pub fn fly(x: f64, y: f64, vx: f64, vy: f64, g: f64, gamma: f64, dt: f64) -> (f64, f64, f64, f64) {
     let (e, f1, f2) = factors(gamma * dt);
-    let tau = dt * f1;
-    let phi = dt * dt * f2;
+    fly_by(x, y, vx, vy, g, (e, dt * f1, dt * dt * f2))
+}
+
+/// Position and velocity after a flight whose factors (e^(−γt), τ s, φ s²) are known:
+/// [`fly`]'s last step, shared with neighbours flown on a common decay clock.
+#[inline(always)]
+pub fn fly_by(
+    x: f64,
+    y: f64,
+    vx: f64,
+    vy: f64,
+    g: f64,
+    (e, tau, phi): (f64, f64, f64),
+) -> (f64, f64, f64, f64) {
     (
         x + vx * tau,
         y + vy * tau - g * phi,

@@ -13,6 +13,7 @@
 use std::cell::RefCell;
 
 use crate::disk::Disk;
+use crate::drag;
 use crate::flight::Flight;
 
 /// The largest error (mm) a neighbour's position may take from the frame's rounding.
@@ -68,20 +69,24 @@ impl DragFrame {
     ) -> R {
         let mut cache = self.inner.borrow_mut();
         let gamma = flight.gamma;
-        // The origin is a function of now alone (the last multiple of 1/γ), so that the
-        // rounding, and so the trajectory, does not depend on when the cache was filled
-        // (a clone or a restored save continues bit for bit).
-        let origin = (gamma * now).floor() / gamma;
-        if cache.gamma != gamma || cache.disks.len() != n || cache.origin != origin {
+        if cache.gamma != gamma || cache.disks.len() != n {
             cache.gamma = gamma;
-            cache.origin = origin;
+            cache.origin = f64::NAN;
             cache.now = f64::NAN;
             cache.disks.clear();
             cache.disks.resize(n, (f64::NAN, 0.0));
         }
         if cache.now != now {
+            // The origin is a function of now alone (the last multiple of 1/γ), so that
+            // the rounding, and so the trajectory, does not depend on when the cache was
+            // filled (a clone or a restored save continues bit for bit).
+            let origin = (gamma * now).floor() / gamma;
+            if cache.origin != origin {
+                cache.origin = origin;
+                cache.disks.fill((f64::NAN, 0.0));
+            }
             cache.now = now;
-            cache.decay_now = libm::exp(-gamma * (now - cache.origin));
+            cache.decay_now = libm::exp(-gamma * (now - origin));
         }
         let Cache {
             origin,
@@ -116,19 +121,13 @@ impl Frame<'_> {
         let e = self.decay_now * slot.1;
         let tau = (1.0 - e) * self.inv_gamma;
         let phi = (dt - tau) * self.inv_gamma;
-        (
-            o.x + o.vx * tau,
-            o.y + o.vy * tau - self.g * phi,
-            o.vx * e,
-            o.vy * e - self.g * tau,
-        )
+        drag::fly_by(o.x, o.y, o.vx, o.vy, self.g, (e, tau, phi))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::drag;
 
     /// The frame's flights agree with the series' to the error it promises, for drags it
     /// accepts, over flights from 0 to 5/γ and origins up to 1/γ back.
