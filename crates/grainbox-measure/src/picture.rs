@@ -22,8 +22,10 @@
 //! flow that fluctuates slowly (a roll that comes and goes, as between elastic walls)
 //! looks steadier than it is. So a second estimate comes from the run itself, split in
 //! two halves in time: r, the density-weighted correlation of the first half's mean
-//! momenta with the second half's, measures everything that differs between them, slow
-//! fluctuations included, and the Spearman–Brown formula turns it into the expected
+//! momenta with the second half's (normalised by the stronger half, so that a flow that
+//! keeps its shape while it dies away, as after a change to elastic walls, does not pass
+//! for a steady one), measures everything that differs between them, slow fluctuations
+//! and drifts included, and the Spearman–Brown formula turns it into the expected
 //! correlation of the whole run with its converged flow, √(2r / (1 + r)). The picture
 //! counts the lower of the two.
 //!
@@ -145,9 +147,11 @@ impl PictureQuality {
     }
 }
 
-/// r: the correlation of the mean momenta of the first half of `f`'s batches (in time)
-/// with those of the second half, each cell weighted by 1/N (so that Σ P_a·P_b / N is
-/// Σ N u_a·u_b), over valid cells; NaN with fewer than two batches or no flow.
+/// r: the agreement of the mean momenta of the first half of `f`'s batches (in time)
+/// with those of the second half, Σ P_a·P_b / max(Σ P_a², Σ P_b²), each cell's terms
+/// weighted by 1/N (so that Σ P_a·P_b / N is Σ N u_a·u_b), over valid cells: their
+/// correlation when the halves are equally strong, less when the flow's strength drifts;
+/// NaN with fewer than two batches or no flow.
 pub fn split_half_correlation(f: &Fields) -> f64 {
     let nb = f.batch_span.len();
     if nb < 2 || f.batch_px.len() != nb || f.batch_py.len() != nb {
@@ -185,7 +189,10 @@ pub fn split_half_correlation(f: &Fields) -> f64 {
         aa += (ax * ax + ay * ay) / n;
         bb += (bx * bx + by * by) / n;
     }
-    let norm = (aa * bb).sqrt();
+    // Normalised by the stronger half, not by √(aa·bb): a flow whose shape stays but
+    // whose strength drifts between the halves (a roll dying after a change) is not
+    // steady, and counts as r = √(weaker/stronger) times its shape's correlation.
+    let norm = aa.max(bb);
     if norm > 0.0 { ab / norm } else { f64::NAN }
 }
 
@@ -214,4 +221,37 @@ pub fn velocity_correlation(test: &Fields, reference: &Fields) -> f64 {
     }
     let norm = (tt * rr).sqrt();
     if norm > 0.0 { tr / norm } else { f64::NAN }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two batches of one cell's flow, of the given momenta, 1 s each.
+    fn two_halves(first: (f64, f64), second: (f64, f64)) -> Fields {
+        Fields {
+            nx: 1,
+            ny: 1,
+            number: vec![1.0],
+            valid: vec![true],
+            batch_span: vec![1.0, 1.0],
+            batch_px: vec![vec![first.0], vec![second.0]],
+            batch_py: vec![vec![first.1], vec![second.1]],
+            ..Fields::default()
+        }
+    }
+
+    /// The same flow in both halves agrees fully; the same shape at half the strength
+    /// (a roll dying away) counts as half, not as the same picture; opposite flows as −1.
+    #[test]
+    fn split_halves_see_a_flow_that_dies_away() {
+        let r = split_half_correlation(&two_halves((3.0, 4.0), (3.0, 4.0)));
+        assert!((r - 1.0).abs() < 1e-12, "{r}");
+        let r = split_half_correlation(&two_halves((3.0, 4.0), (1.5, 2.0)));
+        assert!((r - 0.5).abs() < 1e-12, "{r}");
+        let r = split_half_correlation(&two_halves((1.5, 2.0), (3.0, 4.0)));
+        assert!((r - 0.5).abs() < 1e-12, "{r}");
+        let r = split_half_correlation(&two_halves((3.0, 4.0), (-3.0, -4.0)));
+        assert!((r + 1.0).abs() < 1e-12, "{r}");
+    }
 }
