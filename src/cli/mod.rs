@@ -8,6 +8,7 @@ mod bench;
 mod bench_accuracy;
 mod bench_app;
 mod bench_effects;
+mod bench_friction;
 mod bench_picture;
 mod bench_queue;
 mod canvas;

@@ -32,6 +32,8 @@ pub mod drag;
 mod drag_frame;
 pub mod dynamics;
 pub mod effects;
+#[cfg(feature = "event-timing")]
+pub mod event_timing;
 pub mod flight;
 pub mod geometry;
 pub mod heap;
@@ -39,6 +41,7 @@ pub mod observables;
 pub mod params;
 pub mod placement;
 mod predict;
+mod reorder;
 mod resting;
 pub mod rng;
 pub mod scenes;

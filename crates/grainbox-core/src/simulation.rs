@@ -412,7 +412,14 @@ impl Simulation {
                     } else {
                         ""
                     };
+                    #[cfg(feature = "event-timing")]
+                    let timed = (
+                        self.next[i].cross_t < self.next[i].t,
+                        std::time::Instant::now(),
+                    );
                     self.run_event(i);
+                    #[cfg(feature = "event-timing")]
+                    crate::event_timing::record(timed.0, timed.1);
                     (Some(i as u32), kind)
                 }
             };
