@@ -117,43 +117,6 @@ fn measure(sim: &mut Simulation, span: Span) -> Measured {
     }
 }
 
-/// [`measure`], with the disks re-ordered in memory by cell after every `N` events.
-fn measure_reordered(sim: &mut Simulation, span: Span) -> Measured {
-    let n = sim.len() as u64;
-    sim.run_events(20 * n);
-    sim.reorder_by_cell();
-    let (c0, t0) = (*sim.counters(), sim.time());
-    let clock = Instant::now();
-    let mut done = 0;
-    loop {
-        let more = match span {
-            Span::Seconds(seconds) => clock.elapsed().as_secs_f64() < seconds,
-            Span::Events(total) => done < total,
-        };
-        if !more {
-            break;
-        }
-        let chunk = match span {
-            Span::Seconds(_) => n,
-            Span::Events(total) => n.min(total - done),
-        };
-        sim.run_events(chunk);
-        sim.reorder_by_cell();
-        done += chunk;
-    }
-    let wall = clock.elapsed().as_secs_f64();
-    let c = *sim.counters();
-    let events = (c.total() - c0.total()) as f64;
-    let span = sim.time() - t0;
-    Measured {
-        events: events / wall,
-        collisions: (c.disk_disk - c0.disk_disk) as f64 / wall,
-        sim_per_wall: span / wall,
-        cell: (c.cell - c0.cell) as f64 / events.max(1.0),
-        stale: (c.stale - c0.stale) as f64 / events.max(1.0),
-    }
-}
-
 impl Measured {
     /// Events per simulated second.
     fn per_sim_s(&self) -> f64 {
@@ -252,11 +215,6 @@ fn core(span: Span, only: Option<&str>) -> Result<(), CliError> {
         let m = measure(&mut large, span);
         row("dense elastic ν=0.5 N=1e5 g=0", &m);
         m5 = Some(m);
-        let mut sorted = new(dense_elastic(100_000, 0.5))?;
-        row(
-            "  the same, re-ordered by cell every N events",
-            &measure_reordered(&mut sorted, span),
-        );
     }
     if let (Some(m3), Some(m5)) = (m3, m5) {
         println!(

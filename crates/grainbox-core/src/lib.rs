@@ -41,7 +41,6 @@ pub mod observables;
 pub mod params;
 pub mod placement;
 mod predict;
-mod reorder;
 mod resting;
 pub mod rng;
 pub mod scenes;
