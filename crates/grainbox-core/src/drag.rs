@@ -13,7 +13,9 @@
 //! h(t) = h0 + vn·τ + an·φ (an: gravity along the plane's normal), has
 //! h″ = (an − γ·vn)·e^(−γt): one sign for the whole flight, and a bound that only
 //! shrinks with time. [`gap_time`] finds its first root by conservative advancement on
-//! that bound: Newton steps from the left that never pass the root.
+//! that bound: Newton steps from the left that never pass the root. A cell's horizontal
+//! edges are cheaper in τ ([`rise_tau`], [`fall_tau`]), where φ(τ) is a series with
+//! positive terms, bounded by τ²/2 and τ²/(2(1 − γτ)).
 //!
 //! Small γt would lose digits in the differences above, so τ, φ and the integrals of
 //! [`crate::observables`] are evaluated as t^k times a function of z = γt, by its Taylor
@@ -246,6 +248,115 @@ pub fn gap_time(h0: f64, vn: f64, an: f64, gamma: f64) -> f64 {
     s
 }
 
+/// φ as a function of τ: φ(τ) = (−ln(1 − γτ) − γτ)/γ² = τ²·Σ (γτ)^k/(k+2) (s²), by
+/// its series below γτ = 0.05 (13 terms: 1e-17), where the logarithm would lose digits.
+#[inline]
+pub fn phi_of_tau(gamma: f64, tau: f64) -> f64 {
+    const K: [f64; 13] = {
+        let mut c = [0.0; 13];
+        let mut k = 0;
+        while k < 13 {
+            c[k] = 1.0 / (k as f64 + 2.0);
+            k += 1;
+        }
+        c
+    };
+    let z = gamma * tau;
+    if z < 0.05 {
+        let mut s = K[12];
+        let mut k = 12;
+        while k > 0 {
+            k -= 1;
+            s = K[k] + z * s;
+        }
+        tau * tau * s
+    } else {
+        (-libm::log1p(-z) - z) / (gamma * gamma)
+    }
+}
+
+/// The first τ ≤ `tau_max` at which a height y(τ) = y0 + v·τ − g·φ(τ) (g ≥ 0, v > 0)
+/// rises by `rise` > 0 mm, or [`NEVER`]: a cell's upper edge in τ. Below the apex the
+/// gap is convex in τ (its second derivative is g/(1 − γτ)²), so Newton's steps from the
+/// parabola's root (an earlier one: φ ≥ τ²/2) approach the root from below and never
+/// pass it.
+pub fn rise_tau(rise: f64, v: f64, g: f64, gamma: f64, tau_max: f64) -> f64 {
+    let rise = rise.max(0.0);
+    if g == 0.0 {
+        let t = rise / v;
+        return if t <= tau_max { t } else { NEVER };
+    }
+    let disc = v * v - 2.0 * g * rise;
+    if disc < 0.0 {
+        return NEVER;
+    }
+    let mut t = 2.0 * rise / (v + disc.sqrt());
+    for _ in 0..60 {
+        if t > tau_max {
+            return NEVER;
+        }
+        let gap = rise - v * t + g * phi_of_tau(gamma, t);
+        let slope = g * t / (1.0 - gamma * t) - v;
+        if gap <= 0.0 {
+            return t;
+        }
+        if slope >= 0.0 {
+            // Past the apex with the gap still open: never reached.
+            return NEVER;
+        }
+        let next = t - gap / slope;
+        if next <= t {
+            return t;
+        }
+        t = next;
+    }
+    t
+}
+
+/// The first τ ≤ `tau_max` at which a height y(τ) = y0 + v·τ − g·φ(τ) (g ≥ 0) falls by
+/// `fall` ≥ 0 mm, or [`NEVER`]: a cell's lower edge in τ. The gap is concave in τ, so
+/// Newton's steps from a point past the root (the parabola's, a later one) approach it
+/// from above, to rounding. Falls long in γτ (≥ 1/2) go to [`gap_time`] in t.
+pub fn fall_tau(fall: f64, v: f64, g: f64, gamma: f64, tau_max: f64) -> f64 {
+    let fall = fall.max(0.0);
+    if g == 0.0 {
+        let t = if v < 0.0 { fall / -v } else { NEVER };
+        return if t <= tau_max { t } else { NEVER };
+    }
+    if fall == 0.0 && v <= 0.0 {
+        return 0.0;
+    }
+    let late = (v + (v * v + 2.0 * g * fall).sqrt()) / g;
+    let mut t = late.min(tau_max);
+    if gamma * t >= 0.5 {
+        let t = gap_time(fall, v, -g, gamma);
+        return if t < NEVER && tau(gamma, t) <= tau_max {
+            tau(gamma, t)
+        } else {
+            NEVER
+        };
+    }
+    let gap = |t: f64| fall + v * t - g * phi_of_tau(gamma, t);
+    let mut h = gap(t);
+    if h > 0.0 {
+        // Still above at τ_max (then above all along: the gap is least at an end).
+        return NEVER;
+    }
+    for _ in 0..60 {
+        let slope = v - g * t / (1.0 - gamma * t);
+        if h == 0.0 || slope >= 0.0 {
+            return t;
+        }
+        let next = t - h / slope;
+        if next >= t {
+            return t;
+        }
+        t = next;
+        h = gap(t);
+    }
+    t
+}
+
 /// {t ≥ 0: p(t) ≥ `level`} for p(t) = p0 + v·τ − g·φ (g ≥ 0), as a closed interval (its end
 /// may be ∞), if not empty: the drag counterpart of the parabola's.
 pub fn at_least(p0: f64, v: f64, g: f64, gamma: f64, level: f64) -> Option<(f64, f64)> {
@@ -422,5 +533,105 @@ mod tests {
         // No gravity: a bounded flight that stops at p0 + v/γ.
         assert_eq!(at_least(0.0, 15.0, 0.0, gamma, 10.0 + 1e-9), None);
         assert!(at_least(0.0, 15.0, 0.0, gamma, 9.9).is_some_and(|(_, b)| b == NEVER));
+    }
+
+    /// φ(τ), from its series and from its logarithm, against φ(t) from the series in t.
+    #[test]
+    fn phi_of_tau_is_phi() {
+        for gamma in [0.01, 0.3, 1.0, 10.0] {
+            for z in [1e-6, 1e-3, 0.02, 0.049_999, 0.05, 0.2, 0.7, 0.99] {
+                let tau_ = z / gamma;
+                let t = t_of_tau(gamma, tau_);
+                // φ(t) = t²·f₂(γt), the series `motion` flies by.
+                let direct = t * t * factors(gamma * t).2;
+                let rel = (phi_of_tau(gamma, tau_) / direct - 1.0).abs();
+                assert!(rel < 1e-13, "γ = {gamma}, z = {z}: {rel:e}");
+            }
+        }
+    }
+
+    /// The height at τ, through the flight in time (an independent formula).
+    fn height(v: f64, g: f64, gamma: f64, tau_: f64) -> f64 {
+        motion(0.0, v, -g, gamma, t_of_tau(gamma, tau_)).0
+    }
+
+    /// The first τ in [lo, hi] at which `f` changes sign (f(lo) > 0 ≥ f(hi)), by bisection.
+    fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if f(mid) > 0.0 { lo = mid } else { hi = mid }
+        }
+        hi
+    }
+
+    /// Cell edges in τ against bisection of the height computed in time, over throws up
+    /// and down, weak to strong drag, with and without gravity, edges near and far, and
+    /// searches cut short: the same roots (rises never later than the true one), and
+    /// [`NEVER`] exactly when the edge is not reached in time.
+    #[test]
+    fn edges_in_tau_match_the_flight() {
+        let mut rng = crate::rng::SimRng::new(42);
+        let mut u = || rng.uniform();
+        let (mut rises, mut falls) = (0, 0);
+        for case in 0..4000 {
+            let g = [0.0, 350.0, 9810.0][case % 3];
+            let gamma = [0.05, 0.3, 1.0, 10.0][(case / 3) % 4];
+            let v = 1000.0 * (u() - 0.5);
+            let level = 30.0 * u() * u();
+            let tau_max = (0.999 * u() + 1e-3 * u()) / gamma;
+            let tol = |t: f64| 1e-12 * t + 1e-15;
+            // Rising by `level`: the height climbs until its apex.
+            if v > 0.0 && level > 0.0 {
+                let apex = if g > 0.0 {
+                    v / (gamma * v + g)
+                } else {
+                    1.0 / gamma
+                };
+                let end = apex.min(tau_max);
+                let found = rise_tau(level, v, g, gamma, tau_max);
+                if height(v, g, gamma, end) < level - 1e-9 {
+                    assert_eq!(
+                        found, NEVER,
+                        "rise {case}: g {g} γ {gamma} v {v} by {level}"
+                    );
+                } else if height(v, g, gamma, end) > level + 1e-9 {
+                    let truth = bisect(|t| level - height(v, g, gamma, t), 0.0, end);
+                    assert!(
+                        found <= truth + tol(truth) && found >= truth - 1e-10 * truth,
+                        "rise {case}: g {g} γ {gamma} v {v} by {level}: {found} vs {truth}"
+                    );
+                    rises += 1;
+                }
+            }
+            // Falling by `level`: the height is least at the ends of [0, τ_max].
+            let found = fall_tau(level, v, g, gamma, tau_max);
+            let low = height(v, g, gamma, tau_max);
+            if low > -level + 1e-9 {
+                assert_eq!(
+                    found, NEVER,
+                    "fall {case}: g {g} γ {gamma} v {v} by {level}"
+                );
+            } else if low < -level - 1e-9 {
+                let apex = if v > 0.0 && g > 0.0 {
+                    v / (gamma * v + g)
+                } else {
+                    0.0
+                };
+                let from = apex.min(tau_max);
+                let truth = bisect(|t| height(v, g, gamma, t) + level, from, tau_max);
+                assert!(
+                    (found - truth).abs() <= 1e-10 * truth + 1e-15,
+                    "fall {case}: g {g} γ {gamma} v {v} by {level}: {found} vs {truth}"
+                );
+                falls += 1;
+            }
+        }
+        assert!(
+            rises > 500 && falls > 1500,
+            "{rises} rises, {falls} falls tested"
+        );
     }
 }

@@ -55,38 +55,31 @@ impl Simulation {
         (self.now + best, side)
     }
 
-    /// [`Simulation::crossing`] under drag. The vertical edges are linear in τ (one
-    /// logarithm); the height is unimodal (it rises to one apex, then falls), so a
-    /// horizontal edge can only be crossed before the vertical one if the apex (or the
-    /// height at that time) is past it: only then is its root searched for.
+    /// [`Simulation::crossing`] under drag, in τ (where x is linear; one logarithm maps the
+    /// earliest edge back to time). The height rises to one apex, then falls; a horizontal
+    /// edge is searched for only if the parabolas that bound the height in τ
+    /// (y0 + v·τ − g·τ²/2 above it, y0 + v·τ − g·τ²/(2(1 − γτ)) below) say it can be
+    /// reached before the vertical one ([`drag::rise_tau`], [`drag::fall_tau`]).
     fn crossing_by(&self, d: &Disk, flight: Flight) -> (f64, CellSide) {
         let (cx, cy) = self.grid.coords(d.cell as usize);
         let (x_lo, x_hi) = self.grid.col_span(cx);
         let (y_lo, y_hi) = self.grid.row_span(cy);
         let (g, gamma) = (flight.g, flight.gamma);
-        let mut best = NEVER;
+        // τ never reaches 1/γ (the disk stops short of it).
+        let mut best = 1.0 / gamma;
         let mut side = CellSide::Up;
         if d.vx > 0.0 && x_hi < f64::INFINITY {
-            best = flight.plane_time(x_hi - d.x, -d.vx, 0.0);
+            best = best.min((x_hi - d.x).max(0.0) / d.vx);
             side = CellSide::Right;
         } else if d.vx < 0.0 && x_lo > f64::NEG_INFINITY {
-            best = flight.plane_time(d.x - x_lo, d.vx, 0.0);
+            best = best.min((d.x - x_lo).max(0.0) / -d.vx);
             side = CellSide::Left;
         }
         if y_hi < f64::INFINITY && d.vy > 0.0 {
-            // The highest point before `best`: the apex (v_y = 0 at e^(−γt) = g/(g + γv_y)).
-            let apex = if g > 0.0 {
-                libm::log1p(gamma * d.vy / g) / gamma
-            } else {
-                NEVER
-            };
-            let reach = if apex.min(best) < NEVER {
-                flight.motion_y(d.y, d.vy, apex.min(best)).0
-            } else {
-                d.y + d.vy / gamma
-            };
-            if reach >= y_hi {
-                let t = flight.plane_time(y_hi - d.y, -d.vy, g);
+            // The highest point before `best`: the apex (v_y = 0 at τ = v_y/(γ·v_y + g)).
+            let top = (d.vy / (gamma * d.vy + g)).min(best);
+            if d.y + top * (d.vy - 0.5 * g * top) >= y_hi {
+                let t = drag::rise_tau(y_hi - d.y, d.vy, g, gamma, best);
                 if t < best {
                     best = t;
                     side = CellSide::Up;
@@ -95,20 +88,21 @@ impl Simulation {
         }
         if y_lo > f64::NEG_INFINITY {
             // The lowest point before `best` is at one of its ends.
-            let low = if best < NEVER {
-                flight.motion_y(d.y, d.vy, best).0
+            let u = gamma * best;
+            let low = if u < 1.0 {
+                d.y + best * (d.vy - 0.5 * g * best / (1.0 - u))
             } else {
                 f64::NEG_INFINITY
             };
             if low <= y_lo {
-                let t = flight.plane_time(d.y - y_lo, d.vy, -g);
+                let t = drag::fall_tau(d.y - y_lo, d.vy, g, gamma, best);
                 if t < best {
                     best = t;
                     side = CellSide::Down;
                 }
             }
         }
-        (self.now + best, side)
+        (self.now + drag::t_of_tau(gamma, best), side)
     }
 
     /// When disk `d`, at rest on the base, leaves its cell: only a disk riding the piston

@@ -49,8 +49,12 @@ fn scripted_run(seed: u64) -> u64 {
 /// last bits. Changed a third time within issue 14 (was 0xc75e_feb9_c71a_a1eb): the
 /// neighbours of a disk are flown under drag on one shared decay clock (`drag_frame.rs`:
 /// e^(−γ(t−s₀)) kept per disk, s₀ the last multiple of 1/γ, instead of one exponential
-/// per flight), again the same trajectories to rounding.
-const GOLDEN: u64 = 0x86c6_f441_a3c5_36d8;
+/// per flight), again the same trajectories to rounding. Changed a fourth time, after
+/// issue 14 (was 0x86c6_f441_a3c5_36d8): under drag the cell crossings are found in τ
+/// (`drag::rise_tau`, `drag::fall_tau`: Newton from the bounding parabolas) instead of by
+/// conservative advancement in t, the same edges to rounding; runs without friction keep
+/// their hashes.
+const GOLDEN: u64 = 0x0108_d9a1_015a_864e;
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
