@@ -94,10 +94,12 @@ impl Observables {
             // Under drag v(s) = v·e^(−γs) − g·τ(s)·ŷ, y(s) = y + v_y·τ − g·φ
             // (`crate::drag`): each sum is a combination of e, τ, φ and their integrals.
             let z = flight.gamma * dt;
-            let e = libm::exp(-z);
-            let tau = dt * drag::e1(z);
-            let phi = dt2 * drag::e2(z);
-            self.kinetic_integral += k * dt * drag::e1(2.0 * z) - g * p * dt2 * drag::e_tau_e(z)
+            let (e, e1, e2) = drag::factors(z);
+            let tau = dt * e1;
+            let phi = dt2 * e2;
+            // e1(2z) = (1 − e²)/(2z) = e1(z)·(1 + e)/2: no second exponential.
+            let e1_twice = 0.5 * e1 * (1.0 + e);
+            self.kinetic_integral += k * dt * e1_twice - g * p * dt2 * drag::e_tau_e(z)
                 + 0.5 * n * g * g * dt3 * drag::e_tau2(z)
                 + kr_int;
             self.height_integral += s * dt + p * phi - n * g * dt3 * drag::e_phi(z) + sr_int;
