@@ -110,4 +110,10 @@ impl NextEvent {
     pub fn time(&self) -> f64 {
         self.t.min(self.cross_t)
     }
+
+    /// Whether the cell crossing comes first (a tie goes to the contact).
+    #[inline(always)]
+    pub fn crosses_first(&self) -> bool {
+        self.cross_t < self.t
+    }
 }

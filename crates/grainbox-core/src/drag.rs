@@ -296,10 +296,10 @@ pub fn rise_tau(rise: f64, v: f64, g: f64, gamma: f64, tau_max: f64) -> f64 {
             return NEVER;
         }
         let gap = rise - v * t + g * phi_of_tau(gamma, t);
-        let slope = g * t / (1.0 - gamma * t) - v;
         if gap <= 0.0 {
             return t;
         }
+        let slope = g * t / (1.0 - gamma * t) - v;
         if slope >= 0.0 {
             // Past the apex with the gap still open: never reached.
             return NEVER;
@@ -330,11 +330,8 @@ pub fn fall_tau(fall: f64, v: f64, g: f64, gamma: f64, tau_max: f64) -> f64 {
     let mut t = late.min(tau_max);
     if gamma * t >= 0.5 {
         let t = gap_time(fall, v, -g, gamma);
-        return if t < NEVER && tau(gamma, t) <= tau_max {
-            tau(gamma, t)
-        } else {
-            NEVER
-        };
+        let tau_fall = if t < NEVER { tau(gamma, t) } else { NEVER };
+        return if tau_fall <= tau_max { tau_fall } else { NEVER };
     }
     let gap = |t: f64| fall + v * t - g * phi_of_tau(gamma, t);
     let mut h = gap(t);

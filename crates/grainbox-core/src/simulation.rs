@@ -413,10 +413,7 @@ impl Simulation {
                         ""
                     };
                     #[cfg(feature = "event-timing")]
-                    let timed = (
-                        self.next[i].cross_t < self.next[i].t,
-                        std::time::Instant::now(),
-                    );
+                    let timed = (self.next[i].crosses_first(), std::time::Instant::now());
                     self.run_event(i);
                     #[cfg(feature = "event-timing")]
                     crate::event_timing::record(timed.0, timed.1);
@@ -443,7 +440,7 @@ impl Simulation {
     /// The kind of disk `i`'s pending event, as the counters name it.
     fn event_name(&self, i: usize) -> &'static str {
         let e = &self.next[i];
-        if e.cross_t < e.t {
+        if e.crosses_first() {
             return "cell";
         }
         match e.kind {
@@ -487,7 +484,7 @@ impl Simulation {
 
     fn run_event(&mut self, i: usize) {
         let e = self.next[i];
-        if e.cross_t < e.t {
+        if e.crosses_first() {
             self.sync(i);
             self.counters.cell += 1;
             let (cx, cy) = self.grid.coords(self.disks[i].cell as usize);
