@@ -82,6 +82,10 @@ pub struct SimParams {
     /// default); a positive step for the paper's time-stepped dynamics (every
     /// `friction_dt` all velocities × exp(−γ·dt)), kept for comparison.
     pub friction_dt: f64,
+    /// Whether resting contacts are on: a slow disk that its supports really hold comes to
+    /// rest and costs no events until something knocks it off (`resting.rs`); off, every
+    /// disk flies and bounces as hard disks do (default: on).
+    pub rest: bool,
 }
 
 impl Default for SimParams {
@@ -107,6 +111,7 @@ impl Default for SimParams {
             init_t: None,
             friction: 0.0,
             friction_dt: 0.0,
+            rest: true,
         }
     }
 }
@@ -195,6 +200,8 @@ pub enum ParamKey {
     Friction,
     /// [`SimParams::friction_dt`].
     FrictionDt,
+    /// [`SimParams::rest`].
+    Rest,
 }
 
 /// What values a parameter takes.
@@ -299,7 +306,7 @@ const ROW: ParamSpec = ParamSpec {
 
 /// The table of every parameter, in [`ParamKey`] order: the one place their names,
 /// units, ranges and sliders are written down.
-pub const SPECS: [ParamSpec; 18] = [
+pub const SPECS: [ParamSpec; 19] = [
     ParamSpec {
         key: ParamKey::N,
         name: "n",
@@ -472,6 +479,14 @@ pub const SPECS: [ParamSpec; 18] = [
         doc: "0: exact friction; > 0: the time step of the paper's time-stepped friction",
         ..ROW
     },
+    ParamSpec {
+        key: ParamKey::Rest,
+        name: "rest",
+        label: "resting contacts",
+        kind: Choice(&["on", "off"]),
+        doc: "on: slow disks that their supports hold come to rest (cheap piles); off: every disk keeps bouncing",
+        ..ROW
+    },
 ];
 
 fn parse_f64(key: &str, value: &str) -> Result<f64, ParamError> {
@@ -558,6 +573,8 @@ impl ParamKey {
                 (ParamKey::Base, "elastic") => Ok(ParamValue::Base(BaseModel::Elastic)),
                 (ParamKey::Top, "wall") => Ok(ParamValue::Top(TopModel::Wall)),
                 (ParamKey::Top, "open") => Ok(ParamValue::Top(TopModel::Open)),
+                (ParamKey::Rest, "on") => Ok(ParamValue::Switch(true)),
+                (ParamKey::Rest, "off") => Ok(ParamValue::Switch(false)),
                 _ => Err(ParamError::new(
                     key,
                     format!("'{text}' is not one of {}", options.join(", ")),
@@ -581,6 +598,8 @@ pub enum ParamValue {
     Base(BaseModel),
     /// A top model.
     Top(TopModel),
+    /// A switch: `on` or `off`.
+    Switch(bool),
 }
 
 impl ParamValue {
@@ -612,6 +631,12 @@ impl From<BaseModel> for ParamValue {
     }
 }
 
+impl From<bool> for ParamValue {
+    fn from(on: bool) -> Self {
+        Self::Switch(on)
+    }
+}
+
 impl From<TopModel> for ParamValue {
     fn from(t: TopModel) -> Self {
         Self::Top(t)
@@ -630,6 +655,8 @@ impl std::fmt::Display for ParamValue {
             Self::Base(BaseModel::Elastic) => write!(f, "elastic"),
             Self::Top(TopModel::Wall) => write!(f, "wall"),
             Self::Top(TopModel::Open) => write!(f, "open"),
+            Self::Switch(true) => write!(f, "on"),
+            Self::Switch(false) => write!(f, "off"),
         }
     }
 }
@@ -740,6 +767,7 @@ impl SimParams {
             ParamKey::InitT => opt(self.init_t),
             ParamKey::Friction => ParamValue::Number(self.friction),
             ParamKey::FrictionDt => ParamValue::Number(self.friction_dt),
+            ParamKey::Rest => ParamValue::Switch(self.rest),
         }
     }
 
@@ -816,6 +844,10 @@ impl SimParams {
             ParamKey::InitT => self.init_t = auto()?,
             ParamKey::Friction => self.friction = number()?,
             ParamKey::FrictionDt => self.friction_dt = number()?,
+            ParamKey::Rest => match value {
+                ParamValue::Switch(on) => self.rest = on,
+                _ => return Err(wrong()),
+            },
         }
         Ok(())
     }
@@ -1003,7 +1035,7 @@ mod tests {
     }
 
     /// A value of every key that is not its default, as [`SimParams::get`] writes it.
-    const OTHER_VALUES: [(&str, &str); 18] = [
+    const OTHER_VALUES: [(&str, &str); 19] = [
         ("n", "321"),
         ("lx", "77.5"),
         ("ly", "123.25"),
@@ -1022,6 +1054,7 @@ mod tests {
         ("init_t", "5000"),
         ("friction", "1.5"),
         ("friction_dt", "0.02"),
+        ("rest", "off"),
     ];
 
     /// Every field of [`SimParams`] is reached by a key of the table: all keys set away
@@ -1053,6 +1086,7 @@ mod tests {
             init_t,
             friction,
             friction_dt,
+            rest,
         } = q;
         assert_ne!(n, d.n, "n");
         assert_ne!(lx, d.lx, "lx");
@@ -1071,6 +1105,7 @@ mod tests {
         assert_ne!(init_t, d.init_t, "init_t");
         assert_ne!(friction, d.friction, "friction");
         assert_ne!(friction_dt, d.friction_dt, "friction_dt");
+        assert_ne!(rest, d.rest, "rest");
         let text = serde_json::to_string(&q).expect("saves");
         let back: SimParams = serde_json::from_str(&text).expect("loads");
         assert_eq!(back, q, "{text}");

@@ -42,7 +42,7 @@
 
 use crate::cells::NONE;
 use crate::dynamics::NEVER;
-use crate::effects::{LocalKind, RestContact, Support};
+use crate::effects::{HOLD_PUSH, LocalKind, RestContact, Support};
 use crate::geometry::SIGMA;
 use crate::simulation::Simulation;
 
@@ -52,15 +52,37 @@ const MAX_SUPPORTS: usize = 12;
 /// Most disks that come to rest together ([`Simulation::group_rest`]).
 const MAX_GROUP: usize = 32;
 
+/// Most disks at rest a push is followed through ([`Simulation::blocked`]).
+const MAX_CHAIN: usize = 32;
+
 /// Most constraints of one plastic multi-contact ([`project_feasible`]).
 const MAX_PROJECTED: usize = 10;
 
 /// A support a disk touches: (its unit normal, pointing to the disk; its velocity, mm/s).
 type SupportRow = ((f64, f64), (f64, f64));
 
-/// The supports a disk touches ([`Simulation::supports`]): the first `.1` entries of the
-/// array, and whether one forbids rest.
-type Supports = ([SupportRow; MAX_SUPPORTS], usize, bool);
+/// The supports a disk touches ([`Simulation::supports`]).
+#[derive(Clone, Copy)]
+struct Supports {
+    /// The first `n` are the supports.
+    rows: [SupportRow; MAX_SUPPORTS],
+    /// Which disk at rest each is, [`NONE`] for a fixed local (a wall, the base).
+    from: [u32; MAX_SUPPORTS],
+    /// How many there are.
+    n: usize,
+    /// Whether one forbids rest.
+    forbids: bool,
+}
+
+impl Supports {
+    /// The supports' unit normals (pointing to the disk), into `out`; how many.
+    fn normals(&self, out: &mut [(f64, f64)]) -> usize {
+        for k in 0..self.n {
+            out[k] = self.rows[k].0;
+        }
+        self.n
+    }
+}
 
 /// How a contact ended for the disk in flight ([`Simulation::land`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -90,6 +112,12 @@ fn holds_up(normals: &[(f64, f64)]) -> bool {
         }
     }
     false
+}
+
+/// Whether supports with these unit normals (pointing to the disk) press on it from both
+/// sides: a disk wedged in a slot of a pile.
+fn wedged(normals: &[(f64, f64)]) -> bool {
+    normals.iter().any(|n| n.0 > 0.5) && normals.iter().any(|n| n.0 < -0.5)
 }
 
 /// The velocity nearest to `v` that approaches none of `supports` ((unit normal towards
@@ -184,12 +212,6 @@ fn solve(g: &mut [[f64; 5]; 4], k: usize) -> Option<[f64; 4]> {
 }
 
 impl Simulation {
-    /// Whether disks can come to rest at all (gravity on).
-    #[inline(always)]
-    fn rest_possible(&self) -> bool {
-        self.effects.gravity > 0.0
-    }
-
     /// The gap (mm) within which a disk counts as touching a support, for a disk leaving
     /// a contact with speed `speed` (mm/s) relative to the base: twice the height it could
     /// hop at the rest speed, or the way it goes in tc, whichever is larger (a disk in a
@@ -203,9 +225,16 @@ impl Simulation {
     }
 
     /// The speed (mm/s) below which a disk in a lasting contact cannot climb out of the cup
-    /// its neighbours form: √(2·g·(1 − √3/2)·σ), the rise over the top of a neighbour.
+    /// its neighbours form: √(2·g′·(1 − √3/2)·σ), the rise over the top of a neighbour,
+    /// with g′ the push in the base's frame (gravity less the piston's acceleration).
     fn trap_speed(&self) -> f64 {
-        (2.0 * self.effects.gravity * (1.0 - 0.75f64.sqrt()) * SIGMA).sqrt()
+        let g = self.effects.gravity;
+        let push = self
+            .effects
+            .base()
+            .map_or(g, |b| b.push(g, self.now))
+            .max(0.0);
+        (2.0 * push * (1.0 - 0.75f64.sqrt()) * SIGMA).sqrt()
     }
 
     /// Height and velocity of the base surface now.
@@ -216,57 +245,105 @@ impl Simulation {
             .map_or((0.0, 0.0), |b| (b.height(self.now), b.velocity(self.now)))
     }
 
-    /// Disk `i` (in flight, at the current time) leaves a contact with velocity `v`. A
-    /// contact that `support` presses shut leaves with at least the hop speed (the hop
-    /// guard); the other fixed supports it touches confine it (a contact with several at
+    /// Disk `i` (in flight, at the current time) leaves a contact with velocity `v`; its
+    /// previous collision was at local time `last`. A contact that `support` presses shut
+    /// leaves with at least the hop speed (the hop guard; in an elastic scene the hop is
+    /// paid for by the motion along the support, so no energy goes in). Where disks may
+    /// come to rest, the fixed supports it touches confine it (a contact with several at
     /// once is plastic on the others); then it comes to rest if it is held and either slow
-    /// (below the rest speed) or in a lasting contact (its previous collision less than tc
-    /// ago) too slow to leave its cup. Otherwise the new velocity is recorded.
-    pub(super) fn land(&mut self, i: usize, v: (f64, f64), support: Option<Support>) -> Landing {
+    /// (below the rest speed) or rattling in a cup (its previous collision less than ½·tc
+    /// ago, and too slow to climb out). Otherwise the new velocity is recorded.
+    pub(super) fn land(
+        &mut self,
+        i: usize,
+        v: (f64, f64),
+        support: Option<Support>,
+        last: f64,
+    ) -> Landing {
         if self.resting[i] {
             // Brought to rest with a neighbour it holds up, during this same contact.
             return Landing::Rest;
         }
         let mut v = v;
-        if let Some(s) = support
-            && s.push > 0.0
-        {
-            let (nx, ny) = s.normal;
-            let out = (v.0 - s.velocity.0) * nx + (v.1 - s.velocity.1) * ny;
-            let least = self.effects.guard.hop_speed(s.push);
-            if out < least {
-                let dv = least - out;
-                v = (v.0 + dv * nx, v.1 + dv * ny);
+        let pressed = support.filter(|s| s.push > 0.0);
+        if !self.effects.resting {
+            if let Some(s) = pressed {
+                v = self.hop_guard(v, s);
             }
+            self.kick(i, v.0, v.1);
+            return Landing::Flying(v);
         }
-        if support.is_some() || self.n_resting > 0 {
-            v = self.confine(i, v);
+        if !self.effects.guard.dissipative {
+            // Nothing dissipates: a disk rests only where it is exactly at rest on its
+            // supports, which costs no energy.
+            if v == (0.0, self.base_motion().1) && self.held(i, self.rest_touch(0.0), false) {
+                self.come_to_rest(i, v);
+                return Landing::Rest;
+            }
+            if let Some(s) = pressed {
+                v = self.hop_guard(v, s);
+            }
+            self.kick(i, v.0, v.1);
+            return Landing::Flying(v);
         }
-        if self.rest_possible() {
-            let g = self.effects.gravity;
-            let rest = self.effects.guard.rest_speed(g);
-            let lasting = self.now - self.disks[i].last < self.effects.guard.tc;
-            // The square root only for a lasting contact (rare in a gas).
-            let trap = if lasting { self.trap_speed() } else { 0.0 };
-            let bound = trap.max(rest);
-            if v.0.abs() <= bound {
-                let vy = v.1 - self.base_motion().1;
-                let speed = (v.0 * v.0 + vy * vy).sqrt();
-                let slow = v.0.abs() <= rest && vy.abs() <= rest;
-                if slow || (lasting && speed <= trap) {
-                    let touch = self.rest_touch(speed);
-                    if self.held(i, touch, None) {
-                        self.come_to_rest(i, v);
-                        return Landing::Rest;
-                    }
-                    if self.group_rest(i, v) {
-                        return Landing::Rest;
-                    }
+        if let Some(s) = pressed {
+            v = self.hop_guard(v, s);
+        }
+        v = self.confine(i, v, last);
+        let g = self.effects.gravity;
+        let rest = self.effects.guard.rest_speed(g);
+        let lasting = self.now - last < 0.5 * self.effects.guard.tc;
+        // The square root only for a lasting contact (rare in a gas).
+        let trap = if lasting { self.trap_speed() } else { 0.0 };
+        let bound = trap.max(rest);
+        if v.0.abs() <= bound {
+            let vy = v.1 - self.base_motion().1;
+            let speed = (v.0 * v.0 + vy * vy).sqrt();
+            let slow = v.0.abs() <= rest && vy.abs() <= rest;
+            if slow || (lasting && speed <= trap) {
+                let touch = self.rest_touch(speed);
+                if self.held(i, touch, !slow) {
+                    self.come_to_rest(i, v);
+                    return Landing::Rest;
+                }
+                if self.group_rest(i, v) {
+                    return Landing::Rest;
                 }
             }
         }
         self.kick(i, v.0, v.1);
         Landing::Flying(v)
+    }
+
+    /// The hop guard: velocity `v` of a disk leaving support `s`, which presses it on
+    /// (push above 0), made to leave it with at least the hop speed, so that it does not
+    /// touch it again at once, for ever. In an elastic scene the speed comes out of the
+    /// motion along the support (kinetic energy relative to a fixed support unchanged), as
+    /// far as it goes.
+    fn hop_guard(&self, v: (f64, f64), s: Support) -> (f64, f64) {
+        let (nx, ny) = s.normal;
+        let (rx, ry) = (v.0 - s.velocity.0, v.1 - s.velocity.1);
+        let out = rx * nx + ry * ny;
+        // At least a few rounding steps of the support's speed, so the disk really leaves
+        // (a push known only to its round-off gives a hop speed below them).
+        let grain = 8.0 * f64::EPSILON * (s.velocity.0.abs() + s.velocity.1.abs());
+        let least = self.effects.guard.hop_speed(s.push).max(grain);
+        if out >= least {
+            return v;
+        }
+        let fixed = s.velocity == (0.0, 0.0);
+        if fixed && !self.effects.guard.dissipative {
+            // (t_x, t_y) along the support; v_t² + out² = v_t′² + least².
+            let (tx, ty) = (-ny, nx);
+            let along = rx * tx + ry * ty;
+            let left = along * along + out * out - least * least;
+            if left >= 0.0 {
+                let along = left.sqrt().copysign(along);
+                return (least * nx + along * tx, least * ny + along * ty);
+            }
+        }
+        let dv = least - out;
+        (v.0 + dv * nx, v.1 + dv * ny)
     }
 
     /// Whether disk `i` (in flight, slow enough to rest, not held on its own) comes to
@@ -281,13 +358,20 @@ impl Simulation {
         let flight = self.effects.flight();
         let (rest, trap) = (self.effects.guard.rest_speed(g), self.trap_speed());
         let (_, vp) = self.base_motion();
-        // Members: (disk, x, y, touch, speed).
-        let mut group: Vec<(usize, f64, f64, f64)> = Vec::new();
+        // Members: (disk, x, y, touch, slow: below the rest speed).
+        let mut group: Vec<(usize, f64, f64, f64, bool)> = Vec::new();
         let speed = (v.0 * v.0 + (v.1 - vp) * (v.1 - vp)).sqrt();
-        group.push((i, self.disks[i].x, self.disks[i].y, self.rest_touch(speed)));
+        let slow = v.0.abs() <= rest && (v.1 - vp).abs() <= rest;
+        group.push((
+            i,
+            self.disks[i].x,
+            self.disks[i].y,
+            self.rest_touch(speed),
+            slow,
+        ));
         let mut k = 0;
         while k < group.len() && group.len() < MAX_GROUP {
-            let (_, x, y, _) = group[k];
+            let (_, x, y, _, _) = group[k];
             k += 1;
             let probe = crate::disk::Disk::new(x, y, 0.0, 0.0, now);
             let (cols, rows) = self.block_at(&probe);
@@ -303,7 +387,7 @@ impl Simulation {
                         }
                         let (ox, oy, vx, vy) = flight.fly(o.x, o.y, o.vx, o.vy, now - o.t);
                         let speed = (vx * vx + (vy - vp) * (vy - vp)).sqrt();
-                        let lasting = now - o.last < tc;
+                        let lasting = now - o.last < 0.5 * tc;
                         let slow = vx.abs() <= rest && (vy - vp).abs() <= rest;
                         if !(slow || (lasting && speed <= trap)) {
                             continue;
@@ -311,7 +395,7 @@ impl Simulation {
                         let touch = self.rest_touch(speed);
                         let (dx, dy) = (ox - x, oy - y);
                         if (dx * dx + dy * dy).sqrt() - SIGMA <= touch {
-                            group.push((ju, ox, oy, touch));
+                            group.push((ju, ox, oy, touch, slow));
                         }
                     }
                 }
@@ -323,16 +407,13 @@ impl Simulation {
         // Peel off the members that nothing left holds.
         loop {
             let mut kept = Vec::with_capacity(group.len());
-            for &(m, x, y, touch) in &group {
+            for &(m, x, y, touch, slow) in &group {
                 let mut probe = self.disks[m];
                 (probe.x, probe.y) = (x, y);
-                let (supports, n, forbids) = self.supports_at(&probe, None, touch);
+                let supports = self.supports_at(&probe, None, touch);
                 let mut normals = [(0.0, 0.0); MAX_SUPPORTS + MAX_GROUP];
-                for s in 0..n {
-                    normals[s] = supports[s].0;
-                }
-                let mut count = n;
-                for &(o, ox, oy, _) in &group {
+                let mut count = supports.normals(&mut normals);
+                for &(o, ox, oy, _, _) in &group {
                     let (dx, dy) = (x - ox, y - oy);
                     let dist = (dx * dx + dy * dy).sqrt();
                     if o != m && dist - SIGMA <= touch {
@@ -340,8 +421,8 @@ impl Simulation {
                         count += 1;
                     }
                 }
-                if !forbids && holds_up(&normals[..count]) {
-                    kept.push((m, x, y, touch));
+                if !supports.forbids && holds_up(&normals[..count]) {
+                    kept.push((m, x, y, touch, slow));
                 }
             }
             let done = kept.len() == group.len();
@@ -367,9 +448,8 @@ impl Simulation {
     }
 
     /// The fixed supports disk `i` (in flight, at the current time) touches within `touch`
-    /// mm: (their unit normals, pointing to the disk; their velocities), how many, and
-    /// whether one forbids rest.
-    pub(super) fn supports(&self, i: usize, touch: f64) -> Supports {
+    /// mm: the walls and the base, and the disks at rest.
+    fn supports(&self, i: usize, touch: f64) -> Supports {
         self.supports_at(&self.disks[i], None, touch)
     }
 
@@ -378,23 +458,29 @@ impl Simulation {
         let (g, now) = (self.effects.gravity, self.now);
         let moving = self.effects.base().is_some_and(|b| b.piston().is_some());
         let (hp, vp) = self.base_motion();
-        let mut out = [((0.0, 0.0), (0.0, 0.0)); MAX_SUPPORTS];
-        let mut n = 0;
-        let mut forbids = false;
+        let mut out = Supports {
+            rows: [((0.0, 0.0), (0.0, 0.0)); MAX_SUPPORTS],
+            from: [NONE; MAX_SUPPORTS],
+            n: 0,
+            forbids: false,
+        };
         for local in self.effects.locals.iter() {
             match local.rest_contact(d.x, d.y, g, now, touch, moving) {
-                RestContact::Holds(normal) if n < MAX_SUPPORTS => {
+                RestContact::Holds(normal) if out.n < MAX_SUPPORTS => {
                     let v = if local.kind() == LocalKind::Base {
                         (0.0, vp)
                     } else {
                         (0.0, 0.0)
                     };
-                    out[n] = (normal, v);
-                    n += 1;
+                    out.rows[out.n] = (normal, v);
+                    out.n += 1;
                 }
-                RestContact::Forbids => forbids = true,
+                RestContact::Forbids => out.forbids = true,
                 _ => {}
             }
+        }
+        if self.n_resting == 0 {
+            return out;
         }
         let (cols, rows) = self.block(d);
         for row in rows.0..=rows.1 {
@@ -404,23 +490,69 @@ impl Simulation {
                     let o = &self.disks[j as usize];
                     let (dx, dy) = (d.x - o.x, d.y - (o.y + hp));
                     let dist = (dx * dx + dy * dy).sqrt();
-                    if Some(j as usize) != skip && dist - SIGMA <= touch && n < MAX_SUPPORTS {
-                        out[n] = ((dx / dist, dy / dist), (0.0, vp));
-                        n += 1;
+                    if Some(j as usize) != skip && dist - SIGMA <= touch && out.n < MAX_SUPPORTS {
+                        out.rows[out.n] = ((dx / dist, dy / dist), (0.0, vp));
+                        out.from[out.n] = j;
+                        out.n += 1;
                     }
                     j = o.next;
                 }
             }
         }
-        (out, n, forbids)
+        out
+    }
+
+    /// The supports disk `i` (in flight, at the current time, leaving a contact with
+    /// velocity `v`, its previous collision at local time `last`) touches within 1e-9 mm
+    /// that do not give way: the walls and the base, and the disks at rest that it cannot
+    /// move ([`Simulation::gives_way`]).
+    fn firm_supports(&self, i: usize, v: (f64, f64), last: f64) -> Supports {
+        let mut all = self.supports(i, 1e-9);
+        let mut kept = 0;
+        for k in 0..all.n {
+            let (row, from) = (all.rows[k], all.from[k]);
+            if from != NONE {
+                let ((nx, ny), (sx, sy)) = row;
+                let approach = -((v.0 - sx) * nx + (v.1 - sy) * ny);
+                if self.gives_way(from as usize, (-nx, -ny), approach, last) {
+                    continue;
+                }
+            }
+            all.rows[kept] = row;
+            all.from[kept] = from;
+            kept += 1;
+        }
+        all.n = kept;
+        all
+    }
+
+    /// Whether disk `r` (at rest) gives way to a disk whose previous collision was at
+    /// local time `last` and that pushes it along `dir` at speed `approach` (mm/s): unless
+    /// [`Simulation::blocked`] holds it, and unless the push is part of a rattle (less
+    /// than tc after the pusher's previous collision, and slower than the trap speed: the
+    /// pile then takes it as a rigid body, as it takes a disk that comes to rest in it).
+    fn gives_way(&self, r: usize, dir: (f64, f64), approach: f64, last: f64) -> bool {
+        let rattle = self.now - last < self.effects.guard.tc && approach <= self.trap_speed();
+        !rattle && !self.blocked(r, dir)
+    }
+
+    /// Whether disk `i` (in flight) may touch a support: its cell is near a local, or
+    /// some disk is at rest. A cheap test before [`Simulation::firm_supports`].
+    #[inline(always)]
+    fn may_touch_support(&self, i: usize) -> bool {
+        self.n_resting > 0 || self.grid.near[self.disks[i].cell as usize] != 0
     }
 
     /// The velocity `v` of disk `i` (in flight, at the current time) made to approach no
-    /// fixed support it touches: the plastic answer of a contact with several at once,
-    /// the nearest such velocity.
-    fn confine(&self, i: usize, v: (f64, f64)) -> (f64, f64) {
-        let (supports, n, _) = self.supports(i, 1e-9);
-        nearest_feasible(&supports[..n], v).unwrap_or(v)
+    /// firm support it touches ([`Simulation::firm_supports`]): the plastic answer of a
+    /// contact with several at once (a wall or the base and a disk, two walls, a disk in
+    /// a slot of a pile), the nearest such velocity.
+    fn confine(&self, i: usize, v: (f64, f64), last: f64) -> (f64, f64) {
+        if !self.may_touch_support(i) {
+            return v;
+        }
+        let supports = self.firm_supports(i, v, last);
+        nearest_feasible(&supports.rows[..supports.n], v).unwrap_or(v)
     }
 
     /// The velocities `v` just given to disks `i` and `j` (in flight, touching, at the
@@ -430,12 +562,15 @@ impl Simulation {
     /// rest), and the plastic answer of the three-body contact takes the place of an
     /// endless exchange at one instant.
     pub(super) fn confine_pair(&self, i: usize, j: usize, v: [(f64, f64); 2]) -> [(f64, f64); 2] {
-        if self.n_resting == 0 {
+        if !self.effects.resting
+            || !self.effects.guard.dissipative
+            || !(self.may_touch_support(i) || self.may_touch_support(j))
+        {
             return v;
         }
-        let (si, ni, _) = self.supports(i, 1e-9);
-        let (sj, nj, _) = self.supports(j, 1e-9);
-        if ni + nj == 0 {
+        let si = self.firm_supports(i, v[0], self.disks[i].last);
+        let sj = self.firm_supports(j, v[1], self.disks[j].last);
+        if si.n + sj.n == 0 {
             return v;
         }
         let (a, b) = (self.disks[i], self.disks[j]);
@@ -446,11 +581,11 @@ impl Simulation {
         // (v_b − v_a)·n ≥ 0.
         rows[0] = ([-n.0, -n.1, n.0, n.1], 0.0);
         let mut m = 1;
-        for &((nx, ny), (sx, sy)) in si[..ni].iter().take(MAX_PROJECTED / 2 - 1) {
+        for &((nx, ny), (sx, sy)) in si.rows[..si.n].iter().take(MAX_PROJECTED / 2 - 1) {
             rows[m] = ([nx, ny, 0.0, 0.0], nx * sx + ny * sy);
             m += 1;
         }
-        for &((nx, ny), (sx, sy)) in sj[..nj].iter().take(MAX_PROJECTED / 2) {
+        for &((nx, ny), (sx, sy)) in sj.rows[..sj.n].iter().take(MAX_PROJECTED / 2) {
             rows[m] = ([0.0, 0.0, nx, ny], nx * sx + ny * sy);
             m += 1;
         }
@@ -460,41 +595,111 @@ impl Simulation {
         }
     }
 
-    /// Whether disk `r` (at rest) is held against a push along `dir` (a unit vector) at
-    /// speed `speed` (mm/s) by the fixed supports it touches (within the way it would go
-    /// in tc): it could take less than a tenth of it. A jammed pile is rigid (hard
-    /// disks): an impact on it is taken by its supports, not passed on.
-    fn blocked(&self, r: usize, dir: (f64, f64), speed: f64) -> bool {
+    /// Whether disk `r` (at rest) is held against a push along `dir` (a unit vector): its
+    /// fixed supports, and the disks at rest it would push that
+    /// are held the same way in turn (a chain up to [`MAX_CHAIN`] disks long, taken as
+    /// held beyond), leave it less than a tenth of the push. A jammed pile is rigid (hard
+    /// disks): an impact on it is taken by its supports, not passed on; a row free to
+    /// slide passes it on (Newton's cradle).
+    fn blocked(&self, r: usize, dir: (f64, f64)) -> bool {
+        let mut seen = [NONE; MAX_CHAIN];
+        seen[0] = r as u32;
+        let mut count = 1;
+        self.blocked_chain(r, dir, self.rest_touch(0.0), &mut seen, &mut count)
+    }
+
+    /// [`Simulation::blocked`] for disk `r`, `seen[..count]` being the chain so far.
+    fn blocked_chain(
+        &self,
+        r: usize,
+        dir: (f64, f64),
+        touch: f64,
+        seen: &mut [u32; MAX_CHAIN],
+        count: &mut usize,
+    ) -> bool {
         let (hp, _) = self.base_motion();
-        let d = self.disks[r];
         // The supports of a disk at rest, in the base's frame (all at rest in it).
-        let mut probe = d;
+        let mut probe = self.disks[r];
         probe.y += hp;
-        let touch = self.rest_touch(speed);
-        let (mut supports, n, _) = self.supports_at(&probe, Some(r), touch);
-        for s in &mut supports[..n] {
-            s.1 = (0.0, 0.0);
+        let mut supports = self.supports_at(&probe, Some(r), touch);
+        let mut kept = 0;
+        for k in 0..supports.n {
+            let (normal, from) = (supports.rows[k].0, supports.from[k]);
+            if from != NONE {
+                // `r` pushes it along −normal, if at all.
+                let push = -(dir.0 * normal.0 + dir.1 * normal.1);
+                if push <= 0.0 {
+                    continue;
+                }
+                let firm = if seen[..*count].contains(&from) || *count == MAX_CHAIN {
+                    true
+                } else {
+                    seen[*count] = from;
+                    *count += 1;
+                    let next = (-normal.0, -normal.1);
+                    self.blocked_chain(from as usize, next, touch, seen, count)
+                };
+                if !firm {
+                    continue;
+                }
+            }
+            supports.rows[kept] = (normal, (0.0, 0.0));
+            kept += 1;
         }
-        match nearest_feasible(&supports[..n], dir) {
+        match nearest_feasible(&supports.rows[..kept], dir) {
             Some(w) => (w.0 * w.0 + w.1 * w.1).sqrt() < 0.1,
             None => false,
         }
     }
 
     /// Whether the supports disk `i` (in flight, at the current time) touches, within
-    /// `touch` mm, hold it up, with one more support of normal `extra` if given.
-    fn held(&self, i: usize, touch: f64, extra: Option<(f64, f64)>) -> bool {
-        let (supports, n, forbids) = self.supports(i, touch);
-        let mut normals = [(0.0, 0.0); MAX_SUPPORTS + 1];
-        for k in 0..n {
-            normals[k] = supports[k].0;
+    /// `touch` mm, hold it up, and if `company`, whether it touches something besides the
+    /// base (a wall, a disk at rest or in flight): a disk rattling among neighbours, not a
+    /// disk sliding on the floor alone.
+    fn held(&self, i: usize, touch: f64, company: bool) -> bool {
+        let supports = self.supports(i, touch);
+        if supports.forbids {
+            return false;
         }
-        let mut m = n;
-        if let Some(e) = extra {
-            normals[m] = e;
-            m += 1;
+        let mut normals = [(0.0, 0.0); MAX_SUPPORTS];
+        let n = supports.normals(&mut normals);
+        if !holds_up(&normals[..n]) {
+            // A slow disk wedged between supports on both sides (two disks of a pile that
+            // stand a hair higher than it) is held too.
+            return !company && wedged(&normals[..n]);
         }
-        !forbids && holds_up(&normals[..m])
+        if !company || normals[..n].iter().any(|&m| m != (0.0, 1.0)) {
+            return true;
+        }
+        self.flying_neighbours(i, touch, &mut normals) > 0
+    }
+
+    /// The unit normals (pointing to disk `i`, in flight at the current time) of the
+    /// disks in flight that it touches within `touch` mm, into `out`; how many.
+    fn flying_neighbours(&self, i: usize, touch: f64, out: &mut [(f64, f64)]) -> usize {
+        let flight = self.effects.flight();
+        let d = self.disks[i];
+        let (cols, rows) = self.block(&d);
+        let mut n = 0;
+        for row in rows.0..=rows.1 {
+            for col in cols.0..=cols.1 {
+                let mut j = self.grid.head[self.grid.index(col, row)];
+                while j != NONE && n < out.len() {
+                    let o = self.disks[j as usize];
+                    if j as usize != i {
+                        let (ox, oy, _, _) = flight.fly(o.x, o.y, o.vx, o.vy, self.now - o.t);
+                        let (dx, dy) = (d.x - ox, d.y - oy);
+                        let dist = (dx * dx + dy * dy).sqrt();
+                        if dist - SIGMA <= touch {
+                            out[n] = (dx / dist, dy / dist);
+                            n += 1;
+                        }
+                    }
+                    j = o.next;
+                }
+            }
+        }
+        n
     }
 
     /// Disk `i` (in flight, at the current time) comes to rest where it is, from the
@@ -526,10 +731,16 @@ impl Simulation {
         }
     }
 
-    /// Local time at which the piston next leaves the disks at rest on it behind.
+    /// Local time at which the piston next leaves the disks at rest on it behind: when it
+    /// decelerates faster than gravity by [`HOLD_PUSH`]·g, so that the disks it leaves,
+    /// moving with it, draw away from it at once (at exactly g the two accelerations agree
+    /// to their round-off, and the contact search could see the disk pressed on still).
     fn next_release(&self) -> f64 {
         match self.effects.base().and_then(|b| b.piston()) {
-            Some(p) => p.next_pass(p.release_height(self.effects.gravity), true, self.now),
+            Some(p) => {
+                let h = p.release_height(self.effects.gravity) * (1.0 + HOLD_PUSH);
+                p.next_pass(h, true, self.now)
+            }
             None => NEVER,
         }
     }
@@ -629,7 +840,9 @@ impl Simulation {
         let g = self.effects.gravity;
         let (n, vn) = pair.normal();
         let impact = (-vn).max(0.0);
-        if impact > self.effects.guard.rest_speed(g) && !self.blocked(r, (-n.0, -n.1), impact) {
+        if impact > self.effects.guard.rest_speed(g)
+            && self.gives_way(r, (-n.0, -n.1), impact, df.last)
+        {
             self.knock_off(r);
             self.collide_flying(f, r);
             return;
@@ -665,6 +878,7 @@ impl Simulation {
                 velocity: (0.0, vp),
                 push,
             }),
+            df.last,
         );
         let after = match landing {
             Landing::Flying(w) => w.1,

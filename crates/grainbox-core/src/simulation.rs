@@ -117,6 +117,8 @@ pub struct Simulation {
     pub(super) release_next: f64,
     /// What the stall detector found, if it stopped a run.
     pub(super) stall: Option<Stall>,
+    /// The stall detector's counts, carried from one run to the next.
+    pub(super) watch: StallWatch,
     /// Factors that fly neighbours to now under drag (`drag_frame.rs`).
     pub(super) drag_frame: DragFrame,
 }
@@ -153,6 +155,7 @@ impl Simulation {
             n_resting: 0,
             release_next: NEVER,
             stall: None,
+            watch: StallWatch::new(0.0, 0),
             drag_frame: DragFrame::default(),
         };
         sim.rebuild();
@@ -208,6 +211,7 @@ impl Simulation {
         self.n_resting = 0;
         self.release_next = NEVER;
         self.stall = None;
+        self.watch = StallWatch::new(self.now, self.disks.len());
         self.grid = CellGrid::new(&self.geom, self.base_density(), &self.effects.locals);
         for d in &mut self.disks {
             d.cell = NONE;
@@ -372,10 +376,23 @@ impl Simulation {
         if self.stall.is_some() {
             return RunEnd::Stalled;
         }
+        let mut watch = self.watch;
+        let end = self.run_watched(t_end, max_events, sampler, &mut watch);
+        self.watch = watch;
+        end
+    }
+
+    /// [`Simulation::run`] with the stall detector's counts in `watch`.
+    fn run_watched(
+        &mut self,
+        t_end: f64,
+        max_events: u64,
+        sampler: &mut dyn Sampler,
+        watch: &mut StallWatch,
+    ) -> RunEnd {
         let mut budget = max_events;
         let mut end = t_end - self.epoch;
         let mut t_sample = sampler.next_sample_time() - self.epoch;
-        let mut watch = StallWatch::new(self.now, self.disks.len());
         loop {
             let (i, t) = self.queue.min();
             let t_system = self
@@ -422,7 +439,8 @@ impl Simulation {
             };
             if watch.after(self.now, disk, kind) {
                 let guard = &self.effects.guard;
-                let stall = watch.stall(self.time(), !guard.is_active() && guard.dissipative);
+                let unguarded = !guard.is_active() && guard.dissipative;
+                let stall = watch.stall(self.time(), self.now, unguarded);
                 log::error!("{stall}");
                 self.stall = Some(stall);
                 return RunEnd::Stalled;
@@ -554,15 +572,21 @@ impl Simulation {
             .bounce(a, b, self.now, &self.effects.guard);
         if let Some([va, vb]) = bounce {
             let [va, vb] = self.confine_pair(i, j, [va, vb]);
-            let (a, b) = (self.land(i, va, None), self.land(j, vb, None));
+            // The TC clocks before this collision: a lasting contact is one that follows
+            // another by less than tc, whatever `land` records now.
+            let (last_i, last_j) = (self.disks[i].last, self.disks[j].last);
+            let (a, b) = (
+                self.land(i, va, None, last_i),
+                self.land(j, vb, None, last_j),
+            );
             // One came to rest: the other is confined by it too (a disk pressed between
             // the two, at once).
             match (a, b) {
                 (Landing::Flying(v), Landing::Rest) => {
-                    self.land(i, v, None);
+                    self.land(i, v, None, last_i);
                 }
                 (Landing::Rest, Landing::Flying(v)) => {
-                    self.land(j, v, None);
+                    self.land(j, v, None, last_j);
                 }
                 _ => {}
             }
@@ -605,7 +629,7 @@ impl Simulation {
             return;
         };
         self.counters.locals[kind] += 1;
-        let vy = match self.land(i, bounce.v, bounce.support) {
+        let vy = match self.land(i, bounce.v, bounce.support, d.last) {
             Landing::Flying(v) => v.1,
             Landing::Rest => bounce.v.1,
         };

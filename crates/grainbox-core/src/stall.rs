@@ -1,20 +1,30 @@
 //! The stall detector: a run whose clock does not move for more than [`stall_limit`]
-//! events in a row is stopped ([`crate::RunEnd::Stalled`]) with a [`Stall`] that names the
-//! last events (their disks and kinds); [`crate::Simulation::validate`] reports it, and
-//! further runs return at once until a parameter change rebuilds the state. Disks move
-//! only with the clock, so this is also "no disk moved".
+//! events in a row, or creeps (moves less than [`CREEP_SPAN`] over that many events), is
+//! stopped ([`crate::RunEnd::Stalled`]) with a [`Stall`] that names the last events (their
+//! disks and kinds); [`crate::Simulation::validate`] reports it, and further runs return at
+//! once until a parameter change rebuilds the state. Disks move only with the clock, so a
+//! clock that stands still is also "no disk moved". The watch lives in the simulation, so
+//! a run cut into chunks (the app's frames) is watched as one.
 //!
 //! A correct run never trips it: simultaneous events are legitimate (a symmetric lattice
 //! of pairs colliding at one instant, a disk's collision and its partner's stale event),
 //! but they are a few per disk, far below the limit. What trips it is a loop: a pair
 //! predicted to touch again at once forever, a sampler that asks for the same instant,
 //! an inelastic collapse with the guards off whose collision times fall below the clock's
-//! resolution.
+//! resolution, and a jam whose events come ever closer without ever being simultaneous.
+//! A creeping clock is a stall too: 16 events per disk in less than 10 µs (a steel bead's
+//! contact time, [`CREEP_SPAN`]) is more than a million collisions per disk per simulated
+//! second, far above any gas or pile the scenes make (the densest hard cases stay below one
+//! event per disk per 10 µs).
 
 use serde::Serialize;
 
 /// How many of the last events a [`Stall`] names.
 pub const STALL_TRAIL: usize = 8;
+
+/// Least simulated time, s, that [`stall_limit`] events in a row must span: less is a
+/// creeping clock ([`Stall::creeping`]). The guards' [`crate::effects::MIN_HOP`].
+pub const CREEP_SPAN: f64 = crate::effects::MIN_HOP;
 
 /// Events in a row without the clock moving that stop a run of `n` disks: 16 per disk
 /// plus 10 000.
@@ -25,10 +35,16 @@ pub fn stall_limit(n: usize) -> u64 {
 /// What the stall detector saw when it stopped a run.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Stall {
-    /// Global simulated time at which the clock stood still, s.
+    /// Global simulated time at which the clock stood still (or crept), s.
     pub time: f64,
-    /// Events run at that instant before the run was stopped.
+    /// Events run at that instant before the run was stopped (a creeping clock: over the
+    /// span [`Stall::span`]).
     pub events: u64,
+    /// Whether the clock crept rather than stood still: [`Stall::events`] events spanned
+    /// only [`Stall::span`] < [`CREEP_SPAN`].
+    pub creeping: bool,
+    /// Simulated time those events spanned, s (0 when the clock stood still).
+    pub span: f64,
     /// The last events, latest last: the disk (`None` for a system event or a sample)
     /// and the kind (a counter name: `disk_disk`, `cell`, `stale`, a local's, `system`,
     /// `sample`).
@@ -40,12 +56,21 @@ pub struct Stall {
 
 impl std::fmt::Display for Stall {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "the simulation stalled at t = {} s: {} events without simulated time advancing \
-             (no disk moved); the last were",
-            self.time, self.events
-        )?;
+        if self.creeping {
+            write!(
+                f,
+                "the simulation stalled at t = {} s: its clock crept, {} events advanced \
+                 simulated time by only {:.3e} s (less than {CREEP_SPAN} s); the last were",
+                self.time, self.events, self.span
+            )?;
+        } else {
+            write!(
+                f,
+                "the simulation stalled at t = {} s: {} events without simulated time \
+                 advancing (no disk moved); the last were",
+                self.time, self.events
+            )?;
+        }
         let mut first = true;
         for (disk, kind) in self.last.iter().flatten() {
             let sep = if first { ": " } else { ", " };
@@ -66,12 +91,18 @@ impl std::fmt::Display for Stall {
     }
 }
 
-/// The running count of events at one instant, kept by [`crate::Simulation::run`].
+/// The running count of events at one instant and over the last window, kept by
+/// [`crate::Simulation`] across its runs.
+#[derive(Clone, Copy, Debug)]
 pub(crate) struct StallWatch {
     /// The local time the clock stood at.
     at: f64,
     /// Events since it last moved.
     count: u64,
+    /// The local time the current window of events began at.
+    window_start: f64,
+    /// Events in the current window.
+    window: u64,
     limit: u64,
     last: [Option<(Option<u32>, &'static str)>; STALL_TRAIL],
 }
@@ -82,29 +113,39 @@ impl StallWatch {
         Self {
             at: now,
             count: 0,
+            window_start: now,
+            window: 0,
             limit: stall_limit(n),
             last: [None; STALL_TRAIL],
         }
     }
 
-    /// Whether the next event should be named (the count is near the limit).
+    /// Whether the next event should be named (a count is near the limit).
     #[inline(always)]
     pub fn naming(&self) -> bool {
-        self.count + STALL_TRAIL as u64 >= self.limit
+        self.count.max(self.window) + STALL_TRAIL as u64 >= self.limit
     }
 
     /// One event (of `disk`, of kind `kind`: only read when [`StallWatch::naming`]) has
     /// run, after which the clock reads `now`; whether the run must stop.
     #[inline(always)]
     pub fn after(&mut self, now: f64, disk: Option<u32>, kind: &'static str) -> bool {
+        if self.naming() {
+            self.last.rotate_left(1);
+            self.last[STALL_TRAIL - 1] = Some((disk, kind));
+        }
+        self.window += 1;
+        if self.window >= self.limit {
+            if now - self.window_start < CREEP_SPAN {
+                return true;
+            }
+            self.window = 0;
+            self.window_start = now;
+        }
         if now != self.at {
             self.at = now;
             self.count = 0;
             return false;
-        }
-        if self.naming() {
-            self.last.rotate_left(1);
-            self.last[STALL_TRAIL - 1] = Some((disk, kind));
         }
         self.count += 1;
         self.count > self.limit
@@ -114,13 +155,24 @@ impl StallWatch {
     pub fn restart(&mut self, now: f64) {
         self.at = now;
         self.count = 0;
+        self.window_start = now;
+        self.window = 0;
     }
 
-    /// The record of the stop at global time `time`; `unguarded`: see [`Stall::unguarded`].
-    pub fn stall(&self, time: f64, unguarded: bool) -> Stall {
+    /// The record of the stop at global time `time`, the clock reading local time `now`;
+    /// `unguarded`: see [`Stall::unguarded`].
+    pub fn stall(&self, time: f64, now: f64, unguarded: bool) -> Stall {
+        // Most of the window's events at one instant: the clock stood still.
+        let creeping = 2 * self.count < self.window;
         Stall {
             time,
-            events: self.count,
+            events: if creeping { self.window } else { self.count },
+            creeping,
+            span: if creeping {
+                now - self.window_start
+            } else {
+                0.0
+            },
             last: self.last,
             unguarded,
         }

@@ -12,7 +12,8 @@ use crate::geometry::{Plane, RADIUS, Rect};
 use crate::params::{BaseModel, SimParams};
 
 /// Fraction of gravity by which a piston must still push up for a disk to come to rest
-/// on it. At the moment it leaves its disks behind (the push crosses 0) the push is only
+/// on it, and by which it must pull away for the disks at rest on it to be left behind.
+/// At the moment it leaves its disks behind (the push crosses 0) the push is only
 /// known to the round-off of the piston's phase (~1e-9 g after 64 s at 45 Hz): a disk
 /// brought to rest there would be released at once and could land again at the same
 /// instant, for ever.

@@ -51,17 +51,18 @@ impl CollapseGuard {
         0.5 * push * self.tc.max(MIN_HOP)
     }
 
-    /// The rest speed, mm/s, against gravity `g` (mm/s²): the speed whose hop lasts tc
-    /// (at least [`MIN_HOP`]), and in a dissipative scene at least v_el (slower contacts
-    /// are elastic, so they would never slow down below it on their own). A disk that its
-    /// supports hold and that leaves a contact slower than this comes to rest.
+    /// The rest speed, mm/s, against gravity `g` (mm/s²): in a dissipative scene the speed
+    /// whose hop lasts tc (at least [`MIN_HOP`]) and at least v_el (slower contacts are
+    /// elastic, so they would never slow down below it on their own); 0 in an elastic one.
+    /// A disk that its supports hold and that leaves a contact slower than this comes to
+    /// rest.
     #[inline]
     pub fn rest_speed(&self, g: f64) -> f64 {
-        let hop = self.hop_speed(g);
         if self.dissipative {
-            hop.max(self.v_el)
+            self.hop_speed(g).max(self.v_el)
         } else {
-            hop
+            // Nothing dissipates: only a disk exactly at rest rests.
+            0.0
         }
     }
 

@@ -49,7 +49,7 @@ mod restitution;
 mod side_wall;
 mod top_wall;
 
-pub use base::Base;
+pub use base::{Base, HOLD_PUSH};
 pub use disk_disk::{DiskDisk, RESTING_PAIR_STEPS, RESTING_PAIR_TOLERANCE, RestingPair};
 pub use friction::Friction;
 pub use guard::{CollapseGuard, MIN_HOP};
@@ -84,6 +84,10 @@ pub struct Effects {
     pub locals: Locals,
     /// Friction during flight (exact or time-stepped), when γ > 0.
     pub friction: Option<Friction>,
+    /// Whether disks may come to rest (`resting.rs`): resting contacts on (`rest`), gravity
+    /// on, and some contact dissipative (an elastic scene never loses the energy a
+    /// disk needs to come to rest, so there every disk flies and bounces as hard disks do).
+    pub resting: bool,
 }
 
 impl Effects {
@@ -110,6 +114,7 @@ impl Effects {
             guard: CollapseGuard::new(p.tc, p.v_el, p.dissipative()),
             locals,
             friction: (p.friction > 0.0).then(|| Friction::new(p.friction, p.friction_dt)),
+            resting: p.rest && p.g_eff() > 0.0 && p.dissipative(),
         }
     }
 

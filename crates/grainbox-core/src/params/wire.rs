@@ -37,6 +37,10 @@ impl Serialize for Field {
             ParamValue::Count(n) => s.serialize_u64(n as u64),
             ParamValue::Base(b) => b.serialize(s),
             ParamValue::Top(t) => t.serialize(s),
+            ParamValue::Switch(on) => {
+                let name = self.0.name();
+                s.serialize_unit_variant(name, u32::from(!on), if on { "on" } else { "off" })
+            }
         }
     }
 }
@@ -239,8 +243,9 @@ mod tests {
         let text = serde_json::to_string(&SimParams::default()).expect("saves");
         let mut old: serde_json::Value = serde_json::from_str(OLD_DEFAULT).expect("json");
         let new: serde_json::Value = serde_json::from_str(&text).expect("json");
-        // Only the default friction step changed (exact friction, issue 14).
+        // Only the default friction step changed (exact friction), and `rest` is new.
         old["friction_dt"] = serde_json::json!(0.0);
+        old["rest"] = serde_json::json!("on");
         assert_eq!(new, old, "the defaults save in the old shape");
     }
 }
