@@ -130,6 +130,15 @@ fn nearest_feasible(supports: &[SupportRow], v: (f64, f64)) -> Option<(f64, f64)
     project_feasible([v.0, v.1], &rows[..supports.len()]).map(|w| (w[0], w[1]))
 }
 
+/// The velocity all of `supports` move with, if they move together (the walls and the
+/// base and the disks at rest on it, when the base is fixed; the piston and its disks):
+/// the plastic answer where the nearest feasible velocity cannot be found (supports on
+/// both sides that close a wedge a hair narrower than the disk).
+fn common_velocity(supports: &[SupportRow]) -> Option<(f64, f64)> {
+    let first = supports.first()?.1;
+    supports.iter().all(|s| s.1 == first).then_some(first)
+}
+
 /// The point nearest to `v` that satisfies `a·w ≥ b` for every row (a, b) of `rows` (the
 /// plastic outcome of a contact with several supports at once, for one disk in 2-D or a
 /// pair in 4-D: equal masses make the kinetic-energy metric Euclidean); `None` when there
@@ -268,26 +277,40 @@ impl Simulation {
         let pressed = support.filter(|s| s.push > 0.0);
         if !self.effects.resting {
             if let Some(s) = pressed {
-                v = self.hop_guard(v, s);
+                v = self.hop_guard(v, s).0;
             }
             self.kick(i, v.0, v.1);
             return Landing::Flying(v);
         }
         if !self.effects.guard.dissipative {
-            // Nothing dissipates: a disk rests only where it is exactly at rest on its
-            // supports, which costs no energy.
-            if v == (0.0, self.base_motion().1) && self.held(i, self.rest_touch(0.0), false) {
+            // Nothing dissipates: a disk rests only where it is at rest on its supports to
+            // round-off (ELASTIC_REST_SPEED), which costs no energy to speak of.
+            let rest = self.effects.guard.rest_speed(self.effects.gravity);
+            let slow = v.0.abs() <= rest && (v.1 - self.base_motion().1).abs() <= rest;
+            if slow && self.held(i, self.rest_touch(0.0), false) {
                 self.come_to_rest(i, v);
                 return Landing::Rest;
             }
             if let Some(s) = pressed {
-                v = self.hop_guard(v, s);
+                let (hop, paid) = self.hop_guard(v, s);
+                // Too slow along the support to pay for its hop (slower than the hop speed
+                // in all): it rests there if that costs less energy than the hop adds
+                // (slower than the hop speed over √2), if held; either way at most
+                // ¼·(hop speed)² of energy.
+                let (rx, ry) = (v.0 - s.velocity.0, v.1 - s.velocity.1);
+                let (hx, hy) = (hop.0 - s.velocity.0, hop.1 - s.velocity.1);
+                let (before, after) = (rx * rx + ry * ry, hx * hx + hy * hy);
+                if !paid && 2.0 * before < after && self.held(i, self.rest_touch(0.0), false) {
+                    self.come_to_rest(i, v);
+                    return Landing::Rest;
+                }
+                v = hop;
             }
             self.kick(i, v.0, v.1);
             return Landing::Flying(v);
         }
         if let Some(s) = pressed {
-            v = self.hop_guard(v, s);
+            v = self.hop_guard(v, s).0;
         }
         v = self.confine(i, v, last);
         let g = self.effects.gravity;
@@ -319,8 +342,8 @@ impl Simulation {
     /// (push above 0), made to leave it with at least the hop speed, so that it does not
     /// touch it again at once, for ever. In an elastic scene the speed comes out of the
     /// motion along the support (kinetic energy relative to a fixed support unchanged), as
-    /// far as it goes.
-    fn hop_guard(&self, v: (f64, f64), s: Support) -> (f64, f64) {
+    /// far as it goes. Also whether no energy went in.
+    fn hop_guard(&self, v: (f64, f64), s: Support) -> ((f64, f64), bool) {
         let (nx, ny) = s.normal;
         let (rx, ry) = (v.0 - s.velocity.0, v.1 - s.velocity.1);
         let out = rx * nx + ry * ny;
@@ -328,8 +351,9 @@ impl Simulation {
         // (a push known only to its round-off gives a hop speed below them).
         let grain = 8.0 * f64::EPSILON * (s.velocity.0.abs() + s.velocity.1.abs());
         let least = self.effects.guard.hop_speed(s.push).max(grain);
-        if out >= least {
-            return v;
+        // A disk that already hops at the hop speed (to its round-off) hops on.
+        if out >= least * (1.0 - 1e-9) {
+            return (v, true);
         }
         let fixed = s.velocity == (0.0, 0.0);
         if fixed && !self.effects.guard.dissipative {
@@ -339,11 +363,11 @@ impl Simulation {
             let left = along * along + out * out - least * least;
             if left >= 0.0 {
                 let along = left.sqrt().copysign(along);
-                return (least * nx + along * tx, least * ny + along * ty);
+                return ((least * nx + along * tx, least * ny + along * ty), true);
             }
         }
         let dv = least - out;
-        (v.0 + dv * nx, v.1 + dv * ny)
+        ((v.0 + dv * nx, v.1 + dv * ny), false)
     }
 
     /// Whether disk `i` (in flight, slow enough to rest, not held on its own) comes to
@@ -528,11 +552,14 @@ impl Simulation {
 
     /// Whether disk `r` (at rest) gives way to a disk whose previous collision was at
     /// local time `last` and that pushes it along `dir` at speed `approach` (mm/s): unless
-    /// [`Simulation::blocked`] holds it, and unless the push is part of a rattle (less
-    /// than tc after the pusher's previous collision, and slower than the trap speed: the
-    /// pile then takes it as a rigid body, as it takes a disk that comes to rest in it).
+    /// [`Simulation::blocked`] holds it, and unless, in a dissipative scene, the push is
+    /// part of a rattle (less than tc after the pusher's previous collision, and slower
+    /// than the trap speed: the pile then takes it as a rigid body, as it takes a disk
+    /// that comes to rest in it).
     fn gives_way(&self, r: usize, dir: (f64, f64), approach: f64, last: f64) -> bool {
-        let rattle = self.now - last < self.effects.guard.tc && approach <= self.trap_speed();
+        let guard = &self.effects.guard;
+        let rattle =
+            guard.dissipative && self.now - last < guard.tc && approach <= self.trap_speed();
         !rattle && !self.blocked(r, dir)
     }
 
@@ -552,7 +579,10 @@ impl Simulation {
             return v;
         }
         let supports = self.firm_supports(i, v, last);
-        nearest_feasible(&supports.rows[..supports.n], v).unwrap_or(v)
+        let rows = &supports.rows[..supports.n];
+        nearest_feasible(rows, v)
+            .or_else(|| common_velocity(rows))
+            .unwrap_or(v)
     }
 
     /// The velocities `v` just given to disks `i` and `j` (in flight, touching, at the
@@ -870,16 +900,25 @@ impl Simulation {
         }
         let (_, vp) = self.base_motion();
         let push = self.effects.base().map_or(g, |b| b.push(g, self.now)) * n.1;
-        let landing = self.land(
-            f,
-            v,
-            Some(Support {
-                normal: n,
-                velocity: (0.0, vp),
-                push,
-            }),
-            df.last,
-        );
+        let rest = self.effects.guard.rest_speed(g);
+        let slow = v.0.abs() <= rest && (v.1 - vp).abs() <= rest;
+        let landing = if slow && df.last == self.now && self.effects.guard.dissipative {
+            // A slow disk that meets the pile again at the instant of its previous
+            // collision (pressed between the pile and another disk) joins it.
+            self.come_to_rest(f, v);
+            Landing::Rest
+        } else {
+            self.land(
+                f,
+                v,
+                Some(Support {
+                    normal: n,
+                    velocity: (0.0, vp),
+                    push,
+                }),
+                df.last,
+            )
+        };
         let after = match landing {
             Landing::Flying(w) => w.1,
             Landing::Rest => v.1,

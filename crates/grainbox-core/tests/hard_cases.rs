@@ -217,18 +217,14 @@ fn every_parameter_changed_mid_flight() {
     assert_eq!(sim.params().lx, 120.0);
 }
 
-/// A hole found while adding exact friction, not yet fixed (a follow-up of issue 13):
-/// the changes of [`every_parameter_changed_mid_flight`] with fewer events after each
-/// (as if the list had two more) reach, after `top=wall` (α = 0.5, α_w = 0, walls leaning
-/// out by 5°, elastic floor, 45 disks at rest), a grazing three-disk jam in flight: a
-/// disk rising past a neighbour that is pinched against a third held by disks at rest.
-/// The collisions alternate between the two pairs at one instant (each TC-elastic, the
-/// pinched pair confined plastically), taking ~1.6e-7 mm/s of the rising disk's 1.2 mm/s
-/// per exchange: ~10⁷ events for 3 µs. The clock creeps, so the stall detector does not
-/// fire; `run_checked` does. A plastic answer for the whole chain of touching disks
-/// (not only the pair and its fixed supports) would end it.
+/// The changes of [`every_parameter_changed_mid_flight`] with fewer events after each
+/// (as if the list had two more), up to `top=wall` (α = 0.5, α_w = 0, walls leaning out
+/// by 5°, elastic floor, 45 disks at rest). Under the earlier resting rules this reached a
+/// grazing three-disk jam in flight (a disk rising past a neighbour pinched against a
+/// third held by disks at rest: ~10⁷ events for 3 µs, a clock that crept past the stall
+/// detector). It runs clean now; a jam like it would end as a stall with a creeping clock
+/// (`resting_contacts.rs`, `a_creeping_clock_stops_a_chunked_run`).
 #[test]
-#[ignore = "known hole: a grazing three-disk jam (see the doc comment)"]
 fn grazing_three_disk_jam_keeps_time_moving() {
     // The changes up to `top=wall`.
     changed_mid_flight(&every_change()[..15], EVENTS / 29 + 1000);

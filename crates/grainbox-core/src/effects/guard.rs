@@ -8,6 +8,11 @@
 /// the clock of a disk sliding down a wall with tc = 0.
 pub const MIN_HOP: f64 = 1e-5;
 
+/// The rest speed of an elastic scene, mm/s: the round-off of a velocity that a collision
+/// brought to rest (two equal disks head-on), so that resting costs at most ½·(1e-9)²
+/// of energy per disk.
+pub const ELASTIC_REST_SPEED: f64 = 1e-9;
+
 /// Parameters of the guards.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CollapseGuard {
@@ -53,7 +58,7 @@ impl CollapseGuard {
 
     /// The rest speed, mm/s, against gravity `g` (mm/s²): in a dissipative scene the speed
     /// whose hop lasts tc (at least [`MIN_HOP`]) and at least v_el (slower contacts are
-    /// elastic, so they would never slow down below it on their own); 0 in an elastic one.
+    /// elastic, so they would never slow down below it on their own); [`ELASTIC_REST_SPEED`] in an elastic one
     /// A disk that its supports hold and that leaves a contact slower than this comes to
     /// rest.
     #[inline]
@@ -61,8 +66,8 @@ impl CollapseGuard {
         if self.dissipative {
             self.hop_speed(g).max(self.v_el)
         } else {
-            // Nothing dissipates: only a disk exactly at rest rests.
-            0.0
+            // Nothing dissipates: only a disk at rest to round-off rests.
+            ELASTIC_REST_SPEED
         }
     }
 

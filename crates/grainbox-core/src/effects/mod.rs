@@ -52,7 +52,7 @@ mod top_wall;
 pub use base::{Base, HOLD_PUSH};
 pub use disk_disk::{DiskDisk, RESTING_PAIR_STEPS, RESTING_PAIR_TOLERANCE, RestingPair};
 pub use friction::Friction;
-pub use guard::{CollapseGuard, MIN_HOP};
+pub use guard::{CollapseGuard, ELASTIC_REST_SPEED, MIN_HOP};
 pub use local::{
     Bounce, Local, LocalEffect, LocalKind, Locals, MAX_LOCALS, PerLocalKind, RestContact, Slot,
     Support, Touch,
@@ -84,9 +84,8 @@ pub struct Effects {
     pub locals: Locals,
     /// Friction during flight (exact or time-stepped), when γ > 0.
     pub friction: Option<Friction>,
-    /// Whether disks may come to rest (`resting.rs`): resting contacts on (`rest`), gravity
-    /// on, and some contact dissipative (an elastic scene never loses the energy a
-    /// disk needs to come to rest, so there every disk flies and bounces as hard disks do).
+    /// Whether disks may come to rest (`resting.rs`): resting contacts on (`rest`) and
+    /// gravity on. In an elastic scene only a disk at rest to round-off rests.
     pub resting: bool,
 }
 
@@ -114,7 +113,7 @@ impl Effects {
             guard: CollapseGuard::new(p.tc, p.v_el, p.dissipative()),
             locals,
             friction: (p.friction > 0.0).then(|| Friction::new(p.friction, p.friction_dt)),
-            resting: p.rest && p.g_eff() > 0.0 && p.dissipative(),
+            resting: p.rest && p.g_eff() > 0.0,
         }
     }
 

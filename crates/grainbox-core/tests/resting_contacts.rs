@@ -1,0 +1,369 @@
+//! Resting contacts never change the physics: a disk rests only where its supports hold
+//! it, an elastic system keeps its energy with resting on, a row of disks at rest passes a
+//! push on, the piston's release never loops, and a stall is seen however the run is cut.
+//! Each test here failed on the rules before these (named in its doc comment).
+
+mod common;
+
+use grainbox_core::{
+    BaseModel, Gravity, NoSampler, ParamKey, RunEnd, Sampler, SimParams, Simulation,
+};
+
+/// Everything elastic on an elastic floor, under gravity `g`, with the default guards.
+fn elastic_floor(g: f64, lx: f64) -> SimParams {
+    SimParams {
+        lx,
+        ly: 60.0,
+        gravity: Gravity::Fixed(g),
+        alpha: 1.0,
+        alpha_w: 1.0,
+        base: BaseModel::Elastic,
+        ..SimParams::default()
+    }
+}
+
+/// Kinetic plus potential energy, mm²/s².
+fn energy(sim: &Simulation) -> f64 {
+    sim.kinetic_energy() + sim.potential_energy()
+}
+
+/// A disk sliding on a flat elastic floor, everything elastic, keeps sliding with its
+/// energy: the floor alone holds nothing sideways. Before, the hop guard's hop of exactly
+/// tc made `now − last < tc` a rounding tie that switched on the trap speed: at
+/// g = 9810 mm/s² a 30 mm/s slider stopped after 197 events, losing all its kinetic
+/// energy; at g = 350 an 8 mm/s one.
+#[test]
+fn a_disk_sliding_on_an_elastic_floor_keeps_its_energy() {
+    for (g, speed) in [(9810.0, 30.0), (9810.0, 50.0), (350.0, 8.0)] {
+        let mut sim =
+            Simulation::from_disks(elastic_floor(g, 200.0), 1, &[(10.0, 0.5, speed, 0.0)])
+                .expect("valid");
+        let e0 = energy(&sim);
+        sim.run(2.0, 2_000_000, &mut NoSampler);
+        let (_, _, vx, _) = sim.disk(0);
+        let e1 = energy(&sim);
+        assert!(
+            (e1 - e0).abs() <= 1e-9 * e0,
+            "g = {g}, {speed} mm/s: energy {e0} → {e1} after {:?}",
+            sim.counters()
+        );
+        assert!(
+            vx.abs() > 0.99 * speed,
+            "g = {g}: slides at {vx} mm/s, not {speed}"
+        );
+        assert_eq!(sim.resting(), 0, "g = {g}: a slider came to rest");
+    }
+}
+
+/// All elastic: disk A slides at 30 mm/s into disk B at rest on the floor. B leaves at
+/// 30 mm/s and A stops: the collision of equal masses. Before, the second `land()` after
+/// B came to rest ran after `kick()` had set A's collision time to now, so A's contact
+/// always counted as lasting and A froze below the trap speed with B: both at rest,
+/// energy 10260 → 9810.
+#[test]
+fn a_disk_hitting_one_at_rest_sets_it_moving() {
+    let p = elastic_floor(9810.0, 200.0);
+    let mut sim = Simulation::from_disks(p, 1, &[(90.0, 0.5, 30.0, 0.0), (100.0, 0.5, 0.0, 0.0)])
+        .expect("valid");
+    let e0 = energy(&sim);
+    sim.run(1.0, 2_000_000, &mut NoSampler);
+    let (xa, _, va, _) = sim.disk(0);
+    let (xb, _, vb, _) = sim.disk(1);
+    assert!((vb - 30.0).abs() < 1e-3, "B at {vb} mm/s (x = {xb})");
+    assert!(va.abs() < 1e-3, "A at {va} mm/s (x = {xa})");
+    assert!(
+        (energy(&sim) - e0).abs() <= 1e-9 * e0,
+        "energy {e0} → {}",
+        energy(&sim)
+    );
+}
+
+/// Newton's cradle: four disks at rest in a row on a frictionless floor, hit end-on at
+/// 100 mm/s. The push passes along the row: the last disk leaves at 100 mm/s, the others
+/// stay, and the momentum along the floor is conserved. Before, a row of disks at rest
+/// was rigid (`blocked` counted every disk at rest as fixed): the flier bounced back and
+/// the row never moved, 200 mm/s of momentum gone into the floor.
+#[test]
+fn a_row_at_rest_hit_end_on_is_newtons_cradle() {
+    // Elastic disks; the walls, far away, dissipate (so disks may come to rest at all).
+    let p = SimParams {
+        alpha_w: 0.7,
+        ..elastic_floor(9810.0, 200.0)
+    };
+    let row = [
+        (80.0, 0.5, 100.0, 0.0),
+        (100.0, 0.5, 0.0, 0.0),
+        (101.0, 0.5, 0.0, 0.0),
+        (102.0, 0.5, 0.0, 0.0),
+        (103.0, 0.5, 0.0, 0.0),
+    ];
+    let mut sim = Simulation::from_disks(p, 1, &row).expect("valid");
+    // The row comes to rest before the flier arrives (0.2 s later).
+    sim.advance(0.1);
+    assert!(sim.resting() >= 4, "{} at rest", sim.resting());
+    sim.advance(0.4);
+    let px: f64 = (0..5).map(|i| sim.disk(i).2).sum();
+    assert!(
+        (px - 100.0).abs() < 1e-6,
+        "momentum along the floor 100 → {px} mm/s"
+    );
+    let (_, _, last, _) = sim.disk(4);
+    assert!(
+        (last - 100.0).abs() < 1e-3,
+        "the last disk leaves at {last} mm/s"
+    );
+    for i in 0..4 {
+        let (_, _, vx, _) = sim.disk(i);
+        assert!(vx.abs() < 1e-3, "disk {i} moves at {vx} mm/s");
+    }
+}
+
+/// The same cradle with everything elastic: the energy is conserved to 1e-9 too (the
+/// disks at rest are exactly at rest, so resting costs nothing).
+#[test]
+fn an_elastic_cradle_keeps_its_energy() {
+    let row = [
+        (80.0, 0.5, 100.0, 0.0),
+        (100.0, 0.5, 0.0, 0.0),
+        (101.0, 0.5, 0.0, 0.0),
+        (102.0, 0.5, 0.0, 0.0),
+    ];
+    let mut sim = Simulation::from_disks(elastic_floor(9810.0, 200.0), 1, &row).expect("valid");
+    let e0 = energy(&sim);
+    sim.advance(0.5);
+    assert!(
+        (energy(&sim) - e0).abs() <= 1e-9 * e0,
+        "energy {e0} → {}",
+        energy(&sim)
+    );
+    let (_, _, last, _) = sim.disk(3);
+    assert!(
+        (last - 100.0).abs() < 1e-3,
+        "the last disk leaves at {last} mm/s"
+    );
+}
+
+/// A dense cold layer (four rows, hexagonal, small random velocities) on an elastic floor,
+/// everything elastic, resting on: kinetic plus potential energy is conserved to 1e-9
+/// over 2e5 events, at g = 350 and g = 9810. Before, lasting contacts in the layer were
+/// frozen at the trap speed and disks confined plastically against the floor.
+#[test]
+fn a_dense_cold_elastic_layer_keeps_its_energy() {
+    for (g, v) in [(350.0, 3.0), (9810.0, 10.0)] {
+        let mut disks = Vec::new();
+        let mut seed = 12345u64;
+        let mut random = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for row in 0..4 {
+            for k in 0..38 {
+                let x = 0.6 + k as f64 * 1.001 + if row % 2 == 1 { 0.5 } else { 0.0 };
+                let y = 0.5 + row as f64 * 0.8665;
+                disks.push((x, y, v * random(), v * random()));
+            }
+        }
+        let mut sim = Simulation::from_disks(elastic_floor(g, 40.0), 3, &disks).expect("valid");
+        let e0 = energy(&sim);
+        let end = sim.run(f64::INFINITY, 200_000, &mut NoSampler);
+        assert_eq!(end, RunEnd::Events, "g = {g}: {:?}", sim.stall());
+        let e1 = energy(&sim);
+        assert!(
+            (e1 - e0).abs() <= 1e-9 * e0,
+            "g = {g}: energy {e0} → {e1} (relative {:.2e}) at t = {}",
+            (e1 - e0) / e0,
+            sim.time()
+        );
+        assert!(sim.validate().is_clean(), "g = {g}: {:?}", sim.validate());
+    }
+}
+
+/// The piston's release: one disk riding a 15 Hz, 1.3 mm piston (Γ ≈ 1.2) under
+/// g = 9810. Before, the release came at y_p″ = −g exactly, where the push was known only
+/// to its round-off: the search found a contact at s = 0, the bounce left the relative
+/// velocity at 0, and the run stalled at t = 0.21077 s.
+#[test]
+fn a_disk_on_a_piston_passes_its_release() {
+    let p = SimParams {
+        n: 1,
+        lx: 40.0,
+        ly: 80.0,
+        gravity: Gravity::Fixed(9810.0),
+        base: BaseModel::Piston,
+        freq: 15.0,
+        amp: 1.3,
+        alpha: 0.7,
+        alpha_b: 0.5,
+        alpha_w: 0.7,
+        ..SimParams::default()
+    };
+    let mut sim = Simulation::new(p, 1).expect("valid");
+    let end = sim.run(1.0, 5_000_000, &mut NoSampler);
+    assert_eq!(end, RunEnd::Time, "t = {}: {:?}", sim.time(), sim.stall());
+}
+
+/// Disks settling on pistons from Γ = 1.05 to 10 and 1 to 20 Hz: one disk, and a pile
+/// of 120 (eight layers). Every run reaches t = 1 s or ends with a reported stall, never
+/// spins; the single disks all reach it (before, every Γ between ~1 and ~10 where disks
+/// settled on the piston stalled at the first release: 17 of these 46 runs within 0.45 s),
+/// and so do all but at most four of the piles: jams of three disks pressed sideways into
+/// a pile riding the piston remain (listed in docs/core.md).
+#[test]
+fn disks_on_pistons_pass_their_releases() {
+    let g = 9810.0;
+    let mut jams = Vec::new();
+    for freq in [1.0, 2.0, 5.0, 10.0, 20.0] {
+        for gamma in [1.05, 1.5, 2.0, 3.0, 5.0, 10.0] {
+            let omega = 2.0 * std::f64::consts::PI * freq;
+            let amp = gamma * g / (omega * omega);
+            if amp > 20.0 {
+                continue;
+            }
+            for (n, lx) in [(1, 40.0), (120, 15.0)] {
+                let p = SimParams {
+                    n,
+                    lx,
+                    ly: 60.0 + 4.0 * amp,
+                    gravity: Gravity::Fixed(g),
+                    base: BaseModel::Piston,
+                    freq,
+                    amp,
+                    alpha: 0.5,
+                    alpha_b: 0.5,
+                    alpha_w: 0.5,
+                    init_t: Some(100.0),
+                    ..SimParams::default()
+                };
+                let mut sim = Simulation::new(p, 2).expect("valid");
+                let end = sim.run(1.0, 20_000_000, &mut NoSampler);
+                let case = format!("Γ = {gamma}, f = {freq} Hz, n = {n}: t = {}", sim.time());
+                match end {
+                    RunEnd::Time => {
+                        assert!(sim.validate().is_clean(), "{case}: {:?}", sim.validate());
+                    }
+                    RunEnd::Stalled if n > 1 => jams.push(case),
+                    _ => panic!("{case}: {end:?} {:?}", sim.stall()),
+                }
+            }
+        }
+    }
+    assert!(jams.len() <= 4, "{} piles stalled: {jams:#?}", jams.len());
+}
+
+/// A sampler whose samples come ever closer together: a clock that creeps.
+struct Creeping {
+    next: f64,
+}
+
+impl Sampler for Creeping {
+    fn next_sample_time(&self) -> f64 {
+        self.next
+    }
+    fn sample(&mut self, _sim: &Simulation) {
+        self.next += 1e-13;
+    }
+}
+
+/// A clock that creeps (less than 10 µs over 16 events per disk + 10 000) is a stall,
+/// even when the run is cut into chunks as the app cuts it. Before, each `run` started a
+/// new watch, so chunks below the limit never tripped it (7.9 M events in 5 s of wall
+/// time with the clock fixed), and a creeping clock was never one.
+#[test]
+fn a_creeping_clock_stops_a_chunked_run() {
+    let mut sim = Simulation::new(
+        SimParams {
+            n: 20,
+            ..SimParams::default()
+        },
+        1,
+    )
+    .expect("valid");
+    sim.advance(0.1);
+    let mut sampler = Creeping { next: sim.time() };
+    let mut end = RunEnd::Events;
+    for _ in 0..100 {
+        end = sim.run(f64::INFINITY, 1000, &mut sampler);
+        if end != RunEnd::Events {
+            break;
+        }
+    }
+    assert_eq!(end, RunEnd::Stalled);
+    let stall = sim.stall().expect("a stall");
+    assert!(stall.creeping, "{stall}");
+    assert!(stall.to_string().contains("crept"), "{stall}");
+    assert!(!sim.validate().is_clean());
+}
+
+/// A clock that stands still is seen in chunks too.
+#[test]
+fn a_stalled_clock_stops_a_chunked_run() {
+    let mut sim = Simulation::new(
+        SimParams {
+            n: 20,
+            ..SimParams::default()
+        },
+        1,
+    )
+    .expect("valid");
+    struct Stuck;
+    impl Sampler for Stuck {
+        fn next_sample_time(&self) -> f64 {
+            0.05
+        }
+        fn sample(&mut self, _sim: &Simulation) {}
+    }
+    let mut end = RunEnd::Events;
+    for _ in 0..100 {
+        end = sim.run(f64::INFINITY, 1000, &mut Stuck);
+        if end != RunEnd::Events {
+            break;
+        }
+    }
+    assert_eq!(end, RunEnd::Stalled);
+    assert!(!sim.stall().expect("a stall").creeping);
+}
+
+/// `rest = off`: no disk ever rests; on the `experiment` scene (a thermal base holds no
+/// disk) the trajectory is the same bit for bit either way.
+#[test]
+fn rest_off_rests_nothing_and_leaves_experiment_unchanged() {
+    let mut on = Simulation::new(SimParams::default(), 4).expect("valid");
+    let mut off = on.clone();
+    off.set(ParamKey::Rest, false).expect("valid");
+    let mut off_fresh = Simulation::new(
+        SimParams {
+            rest: false,
+            ..SimParams::default()
+        },
+        4,
+    )
+    .expect("valid");
+    on.advance(5.0);
+    off_fresh.advance(5.0);
+    assert_eq!(
+        on.state_hash(),
+        off_fresh.state_hash(),
+        "experiment with rest on and off"
+    );
+    off.advance(0.1);
+    let pile = SimParams {
+        n: 200,
+        lx: 20.0,
+        ly: 60.0,
+        gravity: Gravity::Fixed(9810.0),
+        alpha: 0.3,
+        base: BaseModel::Elastic,
+        init_t: Some(1e3),
+        rest: false,
+        ..SimParams::default()
+    };
+    let mut sim = Simulation::new(pile, 5).expect("valid");
+    let mut most = 0;
+    for _ in 0..20 {
+        sim.run(f64::INFINITY, 20_000, &mut NoSampler);
+        most = most.max(sim.resting());
+    }
+    assert_eq!(most, 0, "a disk came to rest with rest = off");
+}
