@@ -230,7 +230,9 @@ impl Shot {
 
 /// The session a shot shows: its simulation run from t = 0 until its picture is ready
 /// (or to [`Shot::time`]), paused, with its fields and convection analysis taken at that
-/// time, and the wall-clock readouts hidden.
+/// time, and the wall-clock readouts hidden. A simulation that stalls on the way is an
+/// error that says why (no picture of a frozen state labelled with a time it never
+/// reached).
 pub fn session(shot: &Shot) -> Result<Session, String> {
     shot.check()?;
     let (overlays, layout) = shot.view.overlays_and_layout();
@@ -249,8 +251,9 @@ pub fn session(shot: &Shot) -> Result<Session, String> {
         Some(t) => {
             session.a.advance_to(t);
             session.refresh_measurements(true);
+            session.stalled()?;
         }
-        None => session.run_until_picture(MAX_TIME),
+        None => session.run_until_picture(MAX_TIME)?,
     }
     Ok(session)
 }

@@ -476,3 +476,38 @@ fn views_and_backends_are_named_as_the_command_line_takes_them() {
     );
     assert!(Shot::new("nowhere", View::App).is_err());
 }
+
+/// A snapshot of a setting that stalls (both collapse guards off on a dense inelastic
+/// pile: an inelastic collapse within 0.1 s) is an error that says the simulation stalled
+/// and writes no picture; before, it wrote one labelled with the time asked for
+/// (`t = 20 s`, "averaging 0 s") and exited 0.
+#[test]
+fn a_snapshot_of_a_stalling_run_is_an_error_not_a_picture() {
+    let dir = out_dir("snapshot-stall");
+    let out = dir.join("stalled.png");
+    let _ = std::fs::remove_file(&out);
+    let _gpu = GPU.lock().unwrap_or_else(|e| e.into_inner());
+    let mut args = vec!["snapshot", "--scene", "experiment", "--time", "20"];
+    for set in STALLING {
+        args.extend(["--set", set]);
+    }
+    args.extend(["--size", "320x240", "--out", out.to_str().expect("a UTF-8 path")]);
+    let run = grainbox(&args);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(!run.status.success(), "exit 0 for a stalled run: {stderr}");
+    assert!(stderr.contains("stalled"), "{stderr}");
+    assert!(!out.exists(), "a picture of a stalled run was written");
+}
+
+/// A dense inelastic pile with both collapse guards off: it stalls (inelastic collapse).
+const STALLING: [&str; 9] = [
+    "n=300",
+    "lx=20",
+    "ly=60",
+    "g_eff=9810",
+    "alpha=0.6",
+    "alpha_w=0.5",
+    "base=elastic",
+    "tc=0",
+    "v_el=0",
+];

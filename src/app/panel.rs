@@ -133,13 +133,7 @@ fn run(ui: &mut Ui, session: &mut Session) {
             .on_hover_text("another random start")
             .clicked()
         {
-            let next = session
-                .settings
-                .seed
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407)
-                >> 40;
-            session.set_seed(next);
+            session.new_seed();
         }
     });
 }
@@ -149,15 +143,26 @@ fn notices(ui: &mut Ui, session: &mut Session) {
         ui.colored_label(ERROR_COLOUR, format!("! {e}"));
     }
     let mut dismiss = None;
+    let mut restart = false;
     for (i, n) in session.notices.iter().enumerate() {
         ui.horizontal_wrapped(|ui| {
             ui.colored_label(ERROR_COLOUR, format!("! {n}"));
+            if n.contains(super::session::STALL_NOTICE)
+                && ui
+                    .small_button("restart")
+                    .on_hover_text("start again from another random start (a new seed)")
+                    .clicked()
+            {
+                restart = true;
+            }
             if ui.small_button("x").on_hover_text("dismiss").clicked() {
                 dismiss = Some(i);
             }
         });
     }
-    if let Some(i) = dismiss {
+    if restart {
+        session.restart_after_stall();
+    } else if let Some(i) = dismiss {
         session.notices.remove(i);
     }
 }

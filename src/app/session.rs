@@ -8,6 +8,9 @@ use super::state::{AbConfig, Settings, scene_params};
 use super::world::World;
 use grainbox_core::{ParamError, ParamKey, ParamValue, SimParams};
 
+/// The end of a stall's notice (the panel offers a restart beside it).
+pub const STALL_NOTICE: &str = "paused until a change or a restart";
+
 /// How often [`Session::run_until_picture`] looks at the fields, simulated s.
 pub const PICTURE_CHECK: f64 = 0.5;
 
@@ -433,7 +436,7 @@ impl Session {
         let worlds = std::iter::once(("A", &self.a)).chain(self.b.as_ref().map(|b| ("B", b)));
         for (name, w) in worlds {
             if let Some(stall) = w.sim.stall() {
-                let msg = format!("{name}: {stall}; paused until a change or a restart");
+                let msg = format!("{name}: {stall}; {STALL_NOTICE}");
                 if !self.notices.contains(&msg) {
                     self.notices.push(msg);
                 }
@@ -478,12 +481,45 @@ impl Session {
     }
 
     /// Runs every simulation until its flow picture is ready, for at most `max`
-    /// simulated seconds each (deterministic: for headless renderings and tests).
-    pub fn run_until_picture(&mut self, max: f64) {
+    /// simulated seconds each (deterministic: for headless renderings and tests), or
+    /// until it stalls: then the error names the simulation and what stalled it.
+    pub fn run_until_picture(&mut self, max: f64) -> Result<(), String> {
         let f = self.settings.fields;
         for w in std::iter::once(&mut self.a).chain(self.b.as_mut()) {
             w.run_until_picture(&f, PICTURE_CHECK, max);
         }
+        self.stalled()
+    }
+
+    /// An error naming each simulation that stalled (A, B) and why, if one did.
+    pub fn stalled(&self) -> Result<(), String> {
+        let worlds = std::iter::once(("A", &self.a)).chain(self.b.as_ref().map(|b| ("B", b)));
+        let stalls: Vec<String> = worlds
+            .filter_map(|(name, w)| w.stall().map(|s| format!("{name}: {s}")))
+            .collect();
+        if stalls.is_empty() {
+            Ok(())
+        } else {
+            Err(stalls.join("; "))
+        }
+    }
+
+    /// Restarts from another random start: the next seed of a fixed sequence.
+    pub fn new_seed(&mut self) {
+        let next = self
+            .settings
+            .seed
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407)
+            >> 40;
+        self.set_seed(next);
+    }
+
+    /// Restarts after a stall from another random start (the same seed would stall again,
+    /// at the same moment), and drops the stall's notice.
+    pub fn restart_after_stall(&mut self) {
+        self.notices.retain(|n| !n.contains(STALL_NOTICE));
+        self.new_seed();
     }
 
     /// Sets the reference flow A is measured against (see [`Session::reference`]).
@@ -541,6 +577,7 @@ impl Session {
                 "params": w.sim.params().resolved_json(),
                 "mean_packing": w.mean_packing(),
                 "fields": snap.map(|s| s.summary_json()),
+                "stall": w.stall(),
             })
         };
         let mut status = world(&self.a);
@@ -702,7 +739,7 @@ mod tests {
             }
         }
         assert!(s.a.sim.time() > 1.0, "{} s in 0.06 s", s.a.sim.time());
-        s.run_until_picture(300.0);
+        s.run_until_picture(300.0).expect("no stall");
         assert_eq!(s.a.phase(), Phase::Converged);
         assert!(!s.racing(), "the picture is ready: the chosen speed again");
         let t0 = s.a.sim.time();
@@ -735,6 +772,67 @@ mod tests {
         assert_eq!(s.a.sim.time(), 0.0);
         s.select_scene("nowhere");
         assert!(s.notices.iter().any(|n| n.contains("nowhere")));
+    }
+
+    /// Both collapse guards off on a dense inelastic pile: it stalls within 0.1 s.
+    fn stalling() -> Settings {
+        let mut s = Settings::default();
+        for (key, value) in [
+            ("n", "300"),
+            ("lx", "20"),
+            ("ly", "60"),
+            ("g_eff", "9810"),
+            ("alpha", "0.6"),
+            ("alpha_w", "0.5"),
+            ("base", "elastic"),
+            ("tc", "0"),
+            ("v_el", "0"),
+        ] {
+            s.params.set(key, value).expect("valid");
+        }
+        s
+    }
+
+    /// A stall in the app's frames (chunks of events, as the page runs them) is seen:
+    /// a notice that names it and offers a restart, `status().stall`, the headless loop
+    /// returning the error; the restart runs again from another seed.
+    #[test]
+    fn a_stall_in_the_frames_is_noticed_and_reported() {
+        let mut s = Session::new(stalling());
+        let wall = std::cell::Cell::new(0.0);
+        for _ in 0..400 {
+            wall.set(wall.get() + 0.02);
+            s.frame(&|| wall.get());
+            if s.a.sim.stall().is_some() {
+                break;
+            }
+        }
+        let stall = s.a.stall().expect("the pile stalls");
+        assert!(stall.contains("collapse guards are off"), "{stall}");
+        assert!(
+            s.notices.iter().any(|n| n.contains(STALL_NOTICE) && n.starts_with("A: ")),
+            "{:?}",
+            s.notices
+        );
+        assert_eq!(s.status()["stall"], serde_json::json!(stall));
+        let err = s.run_until_picture(10.0).expect_err("stalled");
+        assert!(err.contains("stalled"), "{err}");
+        let seed = s.settings.seed;
+        s.restart_after_stall();
+        assert_ne!(s.settings.seed, seed);
+        assert!(s.a.sim.stall().is_none());
+        assert!(!s.notices.iter().any(|n| n.contains(STALL_NOTICE)));
+    }
+
+    /// The headless loops stop at a stall instead of running to their end on a frozen
+    /// clock: settling returns at once, with the time the clock stopped at.
+    #[test]
+    fn headless_loops_stop_at_a_stall() {
+        let mut s = Session::new(stalling());
+        let since = s.a.settle(20.0);
+        assert!(since.is_none(), "settled at {since:?}");
+        assert!(s.a.sim.time() < 1.0, "ran on to t = {}", s.a.sim.time());
+        assert!(s.a.stall().is_some());
     }
 
     #[test]

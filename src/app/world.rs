@@ -102,7 +102,8 @@ impl World {
     }
 
     /// Runs until the gas has relaxed (the averages start), in steps of half a simulated
-    /// second, for at most `max` simulated seconds; the global time averaging started, s.
+    /// second, for at most `max` simulated seconds, or until the simulation stalls
+    /// ([`World::stall`]); the global time averaging started, s.
     pub fn settle(&mut self, max: f64) -> Option<f64> {
         let end = self.sim.time() + max;
         while self.sim.time() < end {
@@ -110,15 +111,24 @@ impl World {
                 return Some(since);
             }
             let t = (self.sim.time() + 0.5).min(end);
-            self.advance_to(t);
+            if self.advance_to(t) == RunEnd::Stalled {
+                break;
+            }
         }
         self.measure.relaxation().since()
+    }
+
+    /// What stopped the simulation's clock, if it stalled (it then stays paused until a
+    /// parameter change or a restart).
+    pub fn stall(&self) -> Option<String> {
+        self.sim.stall().map(ToString::to_string)
     }
 
     /// Runs until the flow picture is ready (settled, then averaged until
     /// [`Phase::Converged`]), taking the fields every `check` simulated seconds, but for
     /// at most `max` simulated seconds. Deterministic: nothing depends on the wall clock.
-    /// Returns whether the picture is ready.
+    /// Returns whether the picture is ready; not when the simulation stalls on the way
+    /// ([`World::stall`] says why).
     pub fn run_until_picture(&mut self, settings: &FieldSettings, check: f64, max: f64) -> bool {
         let end = self.sim.time() + max;
         loop {
@@ -130,13 +140,16 @@ impl World {
                 return false;
             }
             let t = (self.sim.time() + check).min(end);
-            self.advance_to(t);
+            if self.advance_to(t) == RunEnd::Stalled {
+                return false;
+            }
         }
     }
 
-    /// Runs to global time `t` (however many events that takes).
-    pub fn advance_to(&mut self, t: f64) {
-        self.sim.run(t, u64::MAX, self.measure.sampler_mut());
+    /// Runs to global time `t` (however many events that takes), unless the simulation
+    /// stalls first ([`RunEnd::Stalled`]).
+    pub fn advance_to(&mut self, t: f64) -> RunEnd {
+        self.sim.run(t, u64::MAX, self.measure.sampler_mut())
     }
 
     /// Mean packing fraction: N·π(σ/2)² over the box's area.

@@ -134,12 +134,15 @@ fn breakdown() -> Result<(), CliError> {
     let mut w = World::new(p, 1, &settings).map_err(|e| CliError::BadInput(e.to_string()))?;
     // Maps exist once the gas has settled: settle, then average for 3 s.
     let t0 = Instant::now();
-    let since = w
-        .settle(300.0)
-        .ok_or_else(|| CliError::Io("width-1440 did not settle within 300 s".into()))?;
+    let since = w.settle(300.0).ok_or_else(|| match w.stall() {
+        Some(stall) => CliError::Stalled(stall),
+        None => CliError::Io("width-1440 did not settle within 300 s".into()),
+    })?;
     let e0 = w.sim.counters().total();
     let t1 = Instant::now();
-    w.advance_to(since + 3.0);
+    if w.advance_to(since + 3.0) == grainbox_core::RunEnd::Stalled {
+        return Err(CliError::Stalled(w.stall().unwrap_or_default()));
+    }
     let run = t1.elapsed().as_secs_f64();
     println!(
         "width-1440 settled at t = {since:.1} s ({:.1} s wall); 3 s more in {run:.2} s wall: \

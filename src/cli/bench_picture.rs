@@ -227,7 +227,9 @@ fn drive(
                 t.fps = f64::from(t.frames) / wall.max(1e-9);
             }
         }
-        if (t.picture.is_some() && t.converged.is_some()) || wall > timeout {
+        // A stalled simulation stays paused: no picture will come.
+        let stalled = app.session().stalled().is_err();
+        if (t.picture.is_some() && t.converged.is_some()) || wall > timeout || stalled {
             return t;
         }
         // The next frame starts at the next tick of a 60 Hz display.
@@ -302,7 +304,9 @@ pub fn bench_picture(args: &PictureArgs) -> Result<(), CliError> {
         let mut session = Session::new(settings);
         if let Some(s) = case.change {
             // Open, let the picture converge untimed, then change as a slider would.
-            session.run_until_picture(crate::snapshot::MAX_TIME);
+            session
+                .run_until_picture(crate::snapshot::MAX_TIME)
+                .map_err(CliError::Stalled)?;
             session
                 .set(s.key, s.value)
                 .map_err(|e| CliError::BadInput(e.to_string()))?;
@@ -350,7 +354,9 @@ pub fn bench_picture(args: &PictureArgs) -> Result<(), CliError> {
         seed: args.seed,
         ..Settings::default()
     });
-    session.run_until_picture(crate::snapshot::MAX_TIME);
+    session
+        .run_until_picture(crate::snapshot::MAX_TIME)
+        .map_err(CliError::Stalled)?;
     let speed = core_speed(&session.a.sim, args.speed_seconds);
     let speed_path = args.out.join("core-speed.json");
     std::fs::write(&speed_path, serde_json::json!(speed).to_string())

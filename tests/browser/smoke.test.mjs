@@ -223,6 +223,26 @@ for (const run of RUNS) {
       }
     });
 
+    test('a stalling setting from the URL shows a notice, not a frozen page', async (t) => {
+      if (run.name !== RUNS[0].name) return t.skip(`backend-independent: checked on ${RUNS[0].name}`);
+      // Both collapse guards off on a dense inelastic pile: an inelastic collapse.
+      const query = 'n=300&lx=20&ly=60&g_eff=9810&alpha=0.6&alpha_w=0.5&base=elastic&tc=0&v_el=0';
+      const fresh = await openApp(browser, `${server.url}?${query}`);
+      try {
+        const status = await waitForStatus(fresh, (s) => s.stall !== null && s.stall !== undefined);
+        console.log(`# ${run.name}: stall: ${status.stall}`);
+        assert.match(status.stall, /stalled at t = /);
+        assert.match(status.stall, /collapse guards are off/);
+        assert.ok(
+          status.messages.some((m) => m.startsWith('A: ') && m.includes('paused until a change or a restart')),
+          `the notice: ${JSON.stringify(status.messages)}`,
+        );
+        assert.deepEqual(fresh.errors(), []);
+      } finally {
+        await fresh.page.close();
+      }
+    });
+
     test('bad URL values show a message, are ignored, and crash nothing', async (t) => {
       if (run.name !== RUNS[0].name) return t.skip(`backend-independent: checked on ${RUNS[0].name}`);
       const fresh = await openApp(browser, `${server.url}?n=banana&alpha_w=7&tilt=0.08`);

@@ -346,6 +346,7 @@ fn live_changes_under_stress() {
         values[rng.below(values.len())]
     }
     let (mut events, mut changes, mut refused) = (0u64, 0u32, 0u32);
+    let mut slowest = f64::INFINITY;
     while events < EVENTS {
         let (key, value) = match rng.below(7) {
             0 => ("tilt", pick(&mut rng, &["0.011", "0.05", "0.13", "0.3"])),
@@ -385,16 +386,29 @@ fn live_changes_under_stress() {
             v.is_clean(),
             "{chunk} events after {key}={value}, from t = {t0}: {v:?} ({end:?})"
         );
+        assert_ne!(end, RunEnd::Stalled, "after {key}={value}: {:?}", sim.stall());
         if end == RunEnd::Idle {
             // All at rest on a fixed floor: a change later sets them flying again.
             assert_eq!(sim.resting(), sim.len());
+        } else {
+            // Time floor: on average no disk had more than one event per MIN_HOP.
+            let floor = chunk as f64 * grainbox_core::effects::MIN_HOP / sim.len() as f64;
+            let dt = sim.time() - t0;
+            slowest = slowest.min(dt / floor);
+            assert!(
+                dt >= floor,
+                "{chunk} events after {key}={value} advanced t = {t0} by only {dt:.3e} s"
+            );
         }
     }
     eprintln!(
-        "{changes} changes ({refused} refused) in {events} events, t = {} s",
+        "{changes} changes ({refused} refused) in {events} events, t = {} s, slowest window \
+         {slowest:.1}× its floor",
         sim.time()
     );
     assert!(changes > 1000, "{changes} changes");
+    // Measured: t = 74 s, the slowest window 9.8 times its floor.
+    assert!(sim.time() > 20.0, "1e6 events reached only t = {} s", sim.time());
 }
 
 /// One collapse guard off at a time (tc = 0 with v_el = 0.1 mm/s, or v_el = 0 with
