@@ -10,7 +10,7 @@ use crate::cells::NONE;
 use crate::disk::{CellSide, Disk, EventKind, NextEvent};
 use crate::drag;
 use crate::drag_frame::DragFrame;
-use crate::dynamics::{Found, NEVER, pair_contact_time, plane_contact_time};
+use crate::dynamics::{self, Found, NEVER, pair_contact_time, plane_contact_time};
 use crate::effects::RestingPair;
 use crate::effects::Slot;
 use crate::flight::Flight;
@@ -187,21 +187,51 @@ impl Simulation {
             }
             return;
         }
-        let now = self.now;
-        let mut best = e.t - now;
-        self.flying_in(i, cols, rows, |j, o| {
-            let (ox, oy, ovx, ovy) = flight.fly(o.x, o.y, o.vx, o.vy, now - o.t);
-            let t = flight.pair_time(ox - d.x, oy - d.y, ovx - d.vx, ovy - d.vy);
-            if t < best {
-                best = t;
-                e.t = now + t;
-                e.kind = EventKind::Pair;
-                e.partner = j;
-                e.partner_count = o.count;
-            }
-        });
+        self.pairs_on_parabolas(i, d, cols, rows, e, flight.g);
         if self.n_resting > 0 {
             self.resting_pairs(d, cols, rows, e);
+        }
+    }
+
+    /// [`Simulation::pairs`] without drag: the neighbours fly on parabolas under gravity
+    /// `g` (mm/s²). The hottest loop of a frictionless scene, written out (no closure, no
+    /// test of the flight law per pair): the best root stays in registers and `e` is
+    /// written once.
+    #[inline(always)]
+    fn pairs_on_parabolas(
+        &self,
+        i: usize,
+        d: &Disk,
+        cols: (usize, usize),
+        rows: (usize, usize),
+        e: &mut NextEvent,
+        g: f64,
+    ) {
+        let now = self.now;
+        let mut best = e.t - now;
+        let mut found = None;
+        for row in rows.0..=rows.1 {
+            for col in cols.0..=cols.1 {
+                let mut j = self.grid.head[row * self.grid.nx + col];
+                while j != NONE {
+                    let o = &self.disks[j as usize];
+                    if j as usize != i {
+                        let (ox, oy, ovx, ovy) = dynamics::fly(o.x, o.y, o.vx, o.vy, g, now - o.t);
+                        let t = pair_contact_time(ox - d.x, oy - d.y, ovx - d.vx, ovy - d.vy, 1.0);
+                        if t < best {
+                            best = t;
+                            found = Some((j, o.count));
+                        }
+                    }
+                    j = o.next;
+                }
+            }
+        }
+        if let Some((j, count)) = found {
+            e.t = now + best;
+            e.kind = EventKind::Pair;
+            e.partner = j;
+            e.partner_count = count;
         }
     }
 
