@@ -17,11 +17,10 @@ use crate::flight::Flight;
 use crate::simulation::Simulation;
 
 impl Simulation {
-    /// When disk `d` (in flight, at the current time) leaves its cell, and through which
-    /// side.
+    /// When disk `d` (in flight under `flight`, at the current time) leaves its cell, and
+    /// through which side.
     #[inline(always)]
-    fn crossing(&self, d: &Disk) -> (f64, CellSide) {
-        let flight = self.effects.flight();
+    fn crossing(&self, d: &Disk, flight: Flight) -> (f64, CellSide) {
         if flight.gamma != 0.0 {
             return self.crossing_by(d, flight);
         }
@@ -130,16 +129,15 @@ impl Simulation {
         }
     }
 
-    /// Lowers `e` to disk `d`'s (in flight) earliest contact with a local (those near its
-    /// cell), if earlier; ties go to the local listed first. A costly search stops at the
-    /// disk's best event so far.
+    /// Lowers `e` to disk `d`'s (in flight under `flight`) earliest contact with a local
+    /// (those near its cell), if earlier; ties go to the local listed first. A costly
+    /// search stops at the disk's best event so far.
     #[inline(always)]
-    fn locals(&self, d: &Disk, e: &mut NextEvent) {
+    fn locals(&self, d: &Disk, flight: Flight, e: &mut NextEvent) {
         let near = self.grid.near[d.cell as usize];
         if near == 0 {
             return;
         }
-        let flight = self.effects.flight();
         let now = self.now;
         self.effects.locals.for_each_near(near, |k, local| {
             let cap = e.t.min(e.cross_t) - now;
@@ -168,8 +166,8 @@ impl Simulation {
         });
     }
 
-    /// Lowers `e` to disk `i`'s (in flight) earliest collision with the disks in flight
-    /// of columns `c0..=c1`, rows `r0..=r1`, if earlier.
+    /// Lowers `e` to disk `i`'s (in flight under `flight`) earliest collision with the
+    /// disks in flight of columns `c0..=c1`, rows `r0..=r1`, if earlier.
     #[inline(always)]
     fn pairs(
         &self,
@@ -178,8 +176,8 @@ impl Simulation {
         cols: (usize, usize),
         rows: (usize, usize),
         e: &mut NextEvent,
+        flight: Flight,
     ) {
-        let flight = self.effects.flight();
         if flight.gamma != 0.0 {
             self.pairs_dragged(i, d, cols, rows, e, flight);
             if self.n_resting > 0 {
@@ -195,8 +193,7 @@ impl Simulation {
 
     /// [`Simulation::pairs`] without drag: the neighbours fly on parabolas under gravity
     /// `g` (mm/s²). The hottest loop of a frictionless scene, written out (no closure, no
-    /// test of the flight law per pair): the best root stays in registers and `e` is
-    /// written once.
+    /// test of the flight law per pair).
     #[inline(always)]
     fn pairs_on_parabolas(
         &self,
@@ -209,7 +206,6 @@ impl Simulation {
     ) {
         let now = self.now;
         let mut best = e.t - now;
-        let mut found = None;
         for row in rows.0..=rows.1 {
             for col in cols.0..=cols.1 {
                 let mut j = self.grid.head[row * self.grid.nx + col];
@@ -220,18 +216,15 @@ impl Simulation {
                         let t = pair_contact_time(ox - d.x, oy - d.y, ovx - d.vx, ovy - d.vy, 1.0);
                         if t < best {
                             best = t;
-                            found = Some((j, o.count));
+                            e.t = now + t;
+                            e.kind = EventKind::Pair;
+                            e.partner = j;
+                            e.partner_count = o.count;
                         }
                     }
                     j = o.next;
                 }
             }
-        }
-        if let Some((j, count)) = found {
-            e.t = now + best;
-            e.kind = EventKind::Pair;
-            e.partner = j;
-            e.partner_count = count;
         }
     }
 
@@ -414,9 +407,11 @@ impl Simulation {
             self.pairs_of_resting(&d, cols, rows, &mut e);
             return e;
         }
-        (e.cross_t, e.cross) = self.crossing(&d);
-        self.locals(&d, &mut e);
-        self.pairs(i, &d, cols, rows, &mut e);
+        // One flight law for the whole prediction.
+        let flight = self.effects.flight();
+        (e.cross_t, e.cross) = self.crossing(&d, flight);
+        self.locals(&d, flight, &mut e);
+        self.pairs(i, &d, cols, rows, &mut e, flight);
         e
     }
 
@@ -426,12 +421,13 @@ impl Simulation {
         let d = self.disks[i];
         let mut e = self.next[i];
         let resting = self.n_resting > 0 && self.resting[i];
+        let flight = self.effects.flight();
         if resting {
             (e.cross_t, e.cross) = self.resting_crossing(&d);
             self.resting_locals(&d, &mut e);
         } else {
-            (e.cross_t, e.cross) = self.crossing(&d);
-            self.locals(&d, &mut e);
+            (e.cross_t, e.cross) = self.crossing(&d, flight);
+            self.locals(&d, flight, &mut e);
         }
         let (cx, cy) = self.grid.coords(d.cell as usize);
         let (nx, ny) = (self.grid.nx, self.grid.ny);
@@ -446,7 +442,7 @@ impl Simulation {
         if resting {
             self.pairs_of_resting(&d, cols, rows, &mut e);
         } else {
-            self.pairs(i, &d, cols, rows, &mut e);
+            self.pairs(i, &d, cols, rows, &mut e, flight);
         }
         e
     }
