@@ -10,18 +10,17 @@ use crate::cells::NONE;
 use crate::disk::{CellSide, Disk, EventKind, NextEvent};
 use crate::drag;
 use crate::drag_frame::DragFrame;
-use crate::dynamics::{Found, NEVER, pair_contact_time, plane_contact_time};
+use crate::dynamics::{self, Found, NEVER, pair_contact_time, plane_contact_time};
 use crate::effects::RestingPair;
 use crate::effects::Slot;
 use crate::flight::Flight;
 use crate::simulation::Simulation;
 
 impl Simulation {
-    /// When disk `d` (in flight, at the current time) leaves its cell, and through which
-    /// side.
+    /// When disk `d` (in flight under `flight`, at the current time) leaves its cell, and
+    /// through which side.
     #[inline(always)]
-    fn crossing(&self, d: &Disk) -> (f64, CellSide) {
-        let flight = self.effects.flight();
+    fn crossing(&self, d: &Disk, flight: Flight) -> (f64, CellSide) {
         if flight.gamma != 0.0 {
             return self.crossing_by(d, flight);
         }
@@ -130,16 +129,15 @@ impl Simulation {
         }
     }
 
-    /// Lowers `e` to disk `d`'s (in flight) earliest contact with a local (those near its
-    /// cell), if earlier; ties go to the local listed first. A costly search stops at the
-    /// disk's best event so far.
+    /// Lowers `e` to disk `d`'s (in flight under `flight`) earliest contact with a local
+    /// (those near its cell), if earlier; ties go to the local listed first. A costly
+    /// search stops at the disk's best event so far.
     #[inline(always)]
-    fn locals(&self, d: &Disk, e: &mut NextEvent) {
+    fn locals(&self, d: &Disk, flight: Flight, e: &mut NextEvent) {
         let near = self.grid.near[d.cell as usize];
         if near == 0 {
             return;
         }
-        let flight = self.effects.flight();
         let now = self.now;
         self.effects.locals.for_each_near(near, |k, local| {
             let cap = e.t.min(e.cross_t) - now;
@@ -168,8 +166,8 @@ impl Simulation {
         });
     }
 
-    /// Lowers `e` to disk `i`'s (in flight) earliest collision with the disks in flight
-    /// of columns `c0..=c1`, rows `r0..=r1`, if earlier.
+    /// Lowers `e` to disk `i`'s (in flight under `flight`) earliest collision with the
+    /// disks in flight of columns `c0..=c1`, rows `r0..=r1`, if earlier.
     #[inline(always)]
     fn pairs(
         &self,
@@ -178,8 +176,8 @@ impl Simulation {
         cols: (usize, usize),
         rows: (usize, usize),
         e: &mut NextEvent,
+        flight: Flight,
     ) {
-        let flight = self.effects.flight();
         if flight.gamma != 0.0 {
             self.pairs_dragged(i, d, cols, rows, e, flight);
             if self.n_resting > 0 {
@@ -187,21 +185,46 @@ impl Simulation {
             }
             return;
         }
-        let now = self.now;
-        let mut best = e.t - now;
-        self.flying_in(i, cols, rows, |j, o| {
-            let (ox, oy, ovx, ovy) = flight.fly(o.x, o.y, o.vx, o.vy, now - o.t);
-            let t = flight.pair_time(ox - d.x, oy - d.y, ovx - d.vx, ovy - d.vy);
-            if t < best {
-                best = t;
-                e.t = now + t;
-                e.kind = EventKind::Pair;
-                e.partner = j;
-                e.partner_count = o.count;
-            }
-        });
+        self.pairs_on_parabolas(i, d, cols, rows, e, flight.g);
         if self.n_resting > 0 {
             self.resting_pairs(d, cols, rows, e);
+        }
+    }
+
+    /// [`Simulation::pairs`] without drag: the neighbours fly on parabolas under gravity
+    /// `g` (mm/s²). The hottest loop of a frictionless scene, written out (no closure, no
+    /// test of the flight law per pair).
+    #[inline(always)]
+    fn pairs_on_parabolas(
+        &self,
+        i: usize,
+        d: &Disk,
+        cols: (usize, usize),
+        rows: (usize, usize),
+        e: &mut NextEvent,
+        g: f64,
+    ) {
+        let now = self.now;
+        let mut best = e.t - now;
+        for row in rows.0..=rows.1 {
+            for col in cols.0..=cols.1 {
+                let mut j = self.grid.head[row * self.grid.nx + col];
+                while j != NONE {
+                    let o = &self.disks[j as usize];
+                    if j as usize != i {
+                        let (ox, oy, ovx, ovy) = dynamics::fly(o.x, o.y, o.vx, o.vy, g, now - o.t);
+                        let t = pair_contact_time(ox - d.x, oy - d.y, ovx - d.vx, ovy - d.vy, 1.0);
+                        if t < best {
+                            best = t;
+                            e.t = now + t;
+                            e.kind = EventKind::Pair;
+                            e.partner = j;
+                            e.partner_count = o.count;
+                        }
+                    }
+                    j = o.next;
+                }
+            }
         }
     }
 
@@ -384,9 +407,11 @@ impl Simulation {
             self.pairs_of_resting(&d, cols, rows, &mut e);
             return e;
         }
-        (e.cross_t, e.cross) = self.crossing(&d);
-        self.locals(&d, &mut e);
-        self.pairs(i, &d, cols, rows, &mut e);
+        // One flight law for the whole prediction.
+        let flight = self.effects.flight();
+        (e.cross_t, e.cross) = self.crossing(&d, flight);
+        self.locals(&d, flight, &mut e);
+        self.pairs(i, &d, cols, rows, &mut e, flight);
         e
     }
 
@@ -396,12 +421,13 @@ impl Simulation {
         let d = self.disks[i];
         let mut e = self.next[i];
         let resting = self.n_resting > 0 && self.resting[i];
+        let flight = self.effects.flight();
         if resting {
             (e.cross_t, e.cross) = self.resting_crossing(&d);
             self.resting_locals(&d, &mut e);
         } else {
-            (e.cross_t, e.cross) = self.crossing(&d);
-            self.locals(&d, &mut e);
+            (e.cross_t, e.cross) = self.crossing(&d, flight);
+            self.locals(&d, flight, &mut e);
         }
         let (cx, cy) = self.grid.coords(d.cell as usize);
         let (nx, ny) = (self.grid.nx, self.grid.ny);
@@ -416,7 +442,7 @@ impl Simulation {
         if resting {
             self.pairs_of_resting(&d, cols, rows, &mut e);
         } else {
-            self.pairs(i, &d, cols, rows, &mut e);
+            self.pairs(i, &d, cols, rows, &mut e, flight);
         }
         e
     }
