@@ -23,6 +23,10 @@
 //! against a partner that has since changed are discarded lazily by collision counters.
 //! Disks are only moved at their own events (local clocks).
 
+// crates/clippy.toml bans std's transcendental functions from the core (libm only); the
+// unit tests may check against them.
+#![cfg_attr(test, allow(clippy::disallowed_methods))]
+
 pub mod calendar;
 pub mod cells;
 mod changes;

@@ -48,7 +48,7 @@ fn equilibrium_is_isothermal_and_barometric() {
     }
     // Barometric law: least-squares slope of ln n(y) against y equals −g/T0 = −0.01 /mm.
     let pts: Vec<(f64, f64)> = (0..12)
-        .map(|k| ((k as f64 + 0.5) * 25.0, strips.count[k].ln()))
+        .map(|k| ((k as f64 + 0.5) * 25.0, libm::log(strips.count[k])))
         .collect();
     let m = pts.len() as f64;
     let (sx, sy) = pts.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));

@@ -29,7 +29,7 @@ fn one_disk(g: f64, gamma: f64, dt: f64, state: (f64, f64, f64, f64)) -> Simulat
 /// v(t) = v∞ + (v0 − v∞)·e^(−γt), r(t) = r0 + v∞·t + (v0 − v∞)·(1 − e^(−γt))/γ.
 fn textbook(g: f64, gamma: f64, (x, y, vx, vy): (f64, f64, f64, f64), t: f64) -> [f64; 4] {
     let vinf = -g / gamma;
-    let e = (-gamma * t).exp();
+    let e = libm::exp(-gamma * t);
     [
         x + vx * (1.0 - e) / gamma,
         y + vinf * t + (vy - vinf) * (1.0 - e) / gamma,
@@ -108,7 +108,7 @@ fn drag_decides_which_walls_are_reached() {
     assert!((x - 375.0).abs() < 1e-9 && vx.abs() < 1e-12, "{x} {vx}");
     // At 250 mm/s it could go 125 mm: contact at τ = 99.5/250, t = −ln(1 − γτ)/γ.
     let mut sim = one_disk(0.0, gamma, 0.0, (300.0, 200.0, 250.0, 0.0));
-    let t_hit = -(1.0f64 - gamma * 99.5 / 250.0).ln() / gamma;
+    let t_hit = -libm::log(1.0 - gamma * 99.5 / 250.0) / gamma;
     sim.advance(t_hit - 1e-9);
     assert_eq!(sim.counters().locals[LocalKind::SideWall as usize], 0);
     sim.advance(2e-9);
@@ -136,7 +136,7 @@ fn pairs_meet_when_the_closed_form_says() {
         (200.0 + d / 2.0, 200.0, -v, 0.0),
     ];
     let mut sim = Simulation::from_disks(p, 1, &disks).expect("valid");
-    let t_hit = -(1.0 - gamma * (d - 1.0) / (2.0 * v)).ln() / gamma;
+    let t_hit = -libm::log(1.0 - gamma * (d - 1.0) / (2.0 * v)) / gamma;
     sim.advance(t_hit - 1e-9);
     assert_eq!(sim.counters().disk_disk, 0, "early: {:?}", sim.counters());
     sim.advance(2e-9);
@@ -165,7 +165,7 @@ fn a_free_gas_loses_energy_to_drag_at_the_analytic_rate() {
     let ratio = sim.kinetic_energy() / k0;
     let collisions = sim.counters().disk_disk;
     assert!(collisions > 2_000, "{collisions} collisions");
-    let want = (-2.0 * gamma * 0.5f64).exp();
+    let want = libm::exp(-2.0 * gamma * 0.5);
     assert!(
         (ratio / want - 1.0).abs() < 1e-10,
         "K ratio {ratio} vs {want}"

@@ -185,7 +185,7 @@ fn disk_sliding_down_an_outward_leaning_wall_keeps_time_moving() {
     };
     // Touching the left wall 30 mm up, at rest.
     let phi = -12f64.to_radians();
-    let (y, nx, ny) = (30.0, phi.cos(), -phi.sin());
+    let (y, nx, ny) = (30.0, libm::cos(phi), -libm::sin(phi));
     let x = (0.5 + 1e-12 - ny * y) / nx;
     let mut sim = Simulation::from_disks(p, 1, &[(x, y, 0.0, 0.0)]).expect("valid");
     let end = sim.run(1.0, 100_000, &mut NoSampler);

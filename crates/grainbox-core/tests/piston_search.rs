@@ -145,7 +145,7 @@ enum Kind {
 }
 
 fn log_uniform(rng: &mut SimRng, lo: f64, hi: f64) -> f64 {
-    (lo.ln() + rng.uniform() * (hi.ln() - lo.ln())).exp()
+    libm::exp(libm::log(lo) + rng.uniform() * (libm::log(hi) - libm::log(lo)))
 }
 
 fn draw(rng: &mut SimRng, kind: Kind) -> State {

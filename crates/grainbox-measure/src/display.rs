@@ -107,7 +107,7 @@ impl Significance {
         match self {
             Self::Density => ratio(f.nu[c], f.stderr_nu[c]),
             Self::Temperature if f.valid[c] => ratio(f.temperature[c], f.stderr_t[c]),
-            Self::Velocity if f.valid[c] => ratio(f.ux[c].hypot(f.uy[c]), f.stderr_u[c]),
+            Self::Velocity if f.valid[c] => ratio(libm::hypot(f.ux[c], f.uy[c]), f.stderr_u[c]),
             _ => f64::INFINITY,
         }
     }

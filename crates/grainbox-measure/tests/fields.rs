@@ -87,7 +87,7 @@ fn equilibrium_is_uniform_barometric_and_still() {
             .filter(|v| v.is_finite())
             .collect();
         let mean = row.iter().sum::<f64>() / row.len() as f64;
-        let (y, l) = (f.y[iy], mean.ln());
+        let (y, l) = (f.y[iy], libm::log(mean));
         sy += y;
         sl += l;
         syy += y * y;

@@ -80,13 +80,13 @@ fn dissipative_walls_make_two_rolls_sinking_along_the_walls() {
     let (tw, tw_e) = band_mean(&f, &f.temperature, &f.stderr_t, &walls, 60.0);
     let (tc, tc_e) = band_mean(&f, &f.temperature, &f.stderr_t, &centre, 60.0);
     assert!(
-        tc - tw > 5.0 * tw_e.hypot(tc_e),
+        tc - tw > 5.0 * libm::hypot(tw_e, tc_e),
         "T at the walls {tw} ± {tw_e}, in the middle {tc} ± {tc_e}"
     );
     let (nw, nw_e) = band_mean(&f, &f.nu, &f.stderr_nu, &walls, 60.0);
     let (nc, nc_e) = band_mean(&f, &f.nu, &f.stderr_nu, &centre, 60.0);
     assert!(
-        nw - nc > 5.0 * nw_e.hypot(nc_e),
+        nw - nc > 5.0 * libm::hypot(nw_e, nc_e),
         "ν at the walls {nw} ± {nw_e}, in the middle {nc} ± {nc_e}"
     );
 }
@@ -148,7 +148,7 @@ fn intensity_falls_as_the_walls_become_elastic() {
     for pair in scan.windows(2) {
         let ((a0, i0, e0), (a1, i1, e1)) = (pair[0], pair[1]);
         assert!(
-            i0 - i1 > 3.0 * e0.hypot(e1),
+            i0 - i1 > 3.0 * libm::hypot(e0, e1),
             "intensity should fall from α_w = {a0} ({i0} ± {e0}) to {a1} ({i1} ± {e1})"
         );
     }
@@ -185,7 +185,7 @@ fn roll_width_shrinks_as_gravity_grows() {
             c1.cell_width_err,
         );
         assert!(
-            w0 - w1 > 3.0 * e0.hypot(e1),
+            w0 - w1 > 3.0 * libm::hypot(e0, e1),
             "width should shrink from g = {g0} ({w0} ± {e0} mm) to {g1} ({w1} ± {e1} mm)"
         );
     }
@@ -205,7 +205,7 @@ fn roll_width_grows_with_driving() {
         .collect();
     let ((v0, w0, e0), (v1, w1, e1)) = (widths[0], widths[1]);
     assert!(
-        w1 - w0 > 3.0 * e0.hypot(e1),
+        w1 - w0 > 3.0 * libm::hypot(e0, e1),
         "width should grow from v0² = {v0} ({w0} ± {e0} mm) to {v1} ({w1} ± {e1} mm)"
     );
 }
@@ -255,7 +255,7 @@ fn long_alpha_w_scan() {
     for pair in scan[..scan.len() - 1].windows(2) {
         let ((a0, i0, e0), (a1, i1, e1)) = (pair[0], pair[1]);
         assert!(
-            i0 - i1 > 3.0 * e0.hypot(e1),
+            i0 - i1 > 3.0 * libm::hypot(e0, e1),
             "from α_w = {a0} ({i0} ± {e0}) to {a1} ({i1} ± {e1})"
         );
     }
@@ -316,7 +316,7 @@ fn long_gravity_scan() {
     for pair in scan.windows(2) {
         let ((g0, c0), (g1, c1)) = (&pair[0], &pair[1]);
         let (w0, w1) = (c0.cell_width, c1.cell_width);
-        let e = c0.cell_width_err.hypot(c1.cell_width_err);
+        let e = libm::hypot(c0.cell_width_err, c1.cell_width_err);
         assert!(
             w1 < w0 + 2.0 * e,
             "width {w0} at g = {g0}, {w1} at g = {g1} (± {e})"
@@ -386,15 +386,15 @@ fn long_width_series() {
     let ((w360, e360), (w720, e720), (w1440, e1440)) = (width(c360), width(c720), width(c1440));
     // In proportion up to lx = 720 …
     let (r360, r720) = (w360 / l360, w720 / l720);
-    let e = (e360 / l360).hypot(e720 / l720);
+    let e = libm::hypot(e360 / l360, e720 / l720);
     assert!(
         (r360 - r720).abs() < 3.0 * e,
         "width/lx {r360} and {r720} (± {e})"
     );
     // … then still growing, but by far less than the box.
-    let e = e720.hypot(e1440);
+    let e = libm::hypot(e720, e1440);
     assert!(w1440 - w720 > 3.0 * e, "width {w720} → {w1440} mm (± {e})");
-    let e = (1.5 * e720).hypot(e1440);
+    let e = libm::hypot(1.5 * e720, e1440);
     assert!(
         1.5 * w720 - w1440 > 3.0 * e,
         "width {w720} → {w1440} mm (± {e})"
