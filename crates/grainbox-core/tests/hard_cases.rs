@@ -126,10 +126,12 @@ fn corners_of_tilted_walls() {
 
 /// A slow piston (Γ ≪ 1) that the disks come to rest on.
 ///
-/// Stalls today: after t ≈ 0.16 s the disks pile on the piston and a chunk of 1e5 events
-/// advances time by 1.5e-4 s (seed 8, chunk 5), 23 times faster than one event per disk
-/// per tc; three quarters of them disk-disk contacts inside the pile. Issue 13's
-/// resting-contact treatment is what it waits for.
+/// After t ≈ 0.16 s the disks pile on the piston. Resolved one collision at a time, the
+/// contacts inside the pile would take ever more events per simulated second (1e5 events
+/// for 1.5e-4 s, seed 8: 23 times faster than one event per disk per tc, three quarters
+/// of them disk-disk contacts inside the pile); the resting-contact treatment lets the
+/// pile rest on the piston instead, and time goes on (seed 8: t ≈ 375 s after the 1e6
+/// events, every disk resting).
 #[test]
 fn low_frequency_piston_with_resting_disks() {
     let p = SimParams {
