@@ -6,7 +6,7 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::{arg, grainbox, grainbox_ok, out_dir};
+use common::{MapPicture, Palette, arg, grainbox, grainbox_ok, out_dir, read_map_picture};
 
 #[test]
 fn bench_effects_writes_effects_csv() {
@@ -125,9 +125,22 @@ fn bench_accuracy_writes_csv_png_and_md() {
             assert!(error > 0.0 && noise > 0.0 && bias >= 0.0, "{r:?}");
             assert!(number(r, "bias_err") >= 0.0, "{r:?}");
             assert!(number(r, "noise_err") > 0.0, "{r:?}");
-            // error² = bias² + noise², where bias² may be negative (a bias below its
-            // error) and the bias column is clipped at zero.
-            assert!(error <= bias.hypot(noise) + 1e-4, "{r:?}");
+            // error² = bias² + noise², to the columns' five decimals (±5e-6 each); where
+            // bias² is negative (a bias below its error) the bias column is clipped at
+            // zero and error² = bias² + noise² ≤ noise².
+            let rounding = 1e-5 * (error + bias + noise) + 1e-10;
+            let excess = error * error - (bias * bias + noise * noise);
+            if bias > 0.0 {
+                assert!(
+                    excess.abs() <= rounding,
+                    "error² − bias² − noise² = {excess:e}: {r:?}"
+                );
+            } else {
+                assert!(
+                    excess <= rounding,
+                    "error² − noise² = {excess:e} with no bias: {r:?}"
+                );
+            }
         }
     }
     // Longer averaging, less noise: about 1/√t over 0.5–8 s (a factor 4 down over 16×
@@ -141,6 +154,19 @@ fn bench_accuracy_writes_csv_png_and_md() {
         );
     }
     let (first, last) = (averaging[0], averaging[averaging.len() - 1]);
+    // The averaging rows are one setting at several times: each row's wall time is that
+    // setting's cost per simulated second times its simulated time (to the column's four
+    // decimals).
+    let per_sim_s = number(last, "wall_time_s") / number(last, "sim_time_s");
+    for r in &averaging {
+        let want = per_sim_s * number(r, "sim_time_s");
+        assert!(
+            (number(r, "wall_time_s") - want).abs()
+                <= 5e-5 * (1.0 + want / number(last, "wall_time_s")) + 1e-9,
+            "wall time {} s, {want:.5} s at the longest row's {per_sim_s:.5} s per simulated s: {r:?}",
+            number(r, "wall_time_s")
+        );
+    }
     let slope = (number(last, "noise") / number(first, "noise")).ln()
         / (number(last, "sim_time_s") / number(first, "sim_time_s")).ln();
     assert!((-0.8..-0.3).contains(&slope), "noise slope {slope}");
@@ -229,7 +255,13 @@ fn bench_core_prints_the_event_mix_and_what_the_target_takes() {
         (m[1] - per_sim_s * 500.0 / 1e6).abs() < 0.1 + 0.01 * m[1],
         "{need}"
     );
-    assert!(m[2] < m[1], "{need}");
+    // Without the cell crossings: the share of events that are not (each number to its
+    // printed digits: 0.05 M events/s, 0.05 %).
+    let without_cells = m[1] * (1.0 - cell / 100.0);
+    assert!(
+        (m[2] - without_cells).abs() < 0.1 + 1e-3 * m[1],
+        "{need}: {without_cells:.2} M without the {cell} % cell crossings"
+    );
 }
 
 /// `grainbox run` writes fields.json, the maps and the convection summary; bad `--grid`
@@ -258,8 +290,9 @@ fn command_line_writes_fields_maps_and_sweeps() {
     ] {
         assert!(out.join(file).exists(), "{file} missing");
     }
-    // The maps are pictures with the box, its axes and a colour bar or legend beside it:
-    // wider than the box alone, and not one flat colour.
+    // The maps are pictures with the box, its axes and a colour bar or legend beside it
+    // (wider than the box alone), and they show the equilibrium gas: read from their
+    // pixels as the snapshot command's are (tests/snapshots.rs).
     for file in ["density.png", "temperature.png", "velocity.png"] {
         let img = image::open(out.join(file)).expect("a PNG").to_rgb8();
         assert!(
@@ -267,10 +300,8 @@ fn command_line_writes_fields_maps_and_sweeps() {
             "{file}: {:?}",
             img.dimensions()
         );
-        let first = img.get_pixel(0, 0);
-        let differ = img.pixels().filter(|p| *p != first).count();
-        assert!(differ * 10 > img.pixels().len(), "{file}: nearly blank");
     }
+    maps_show_an_equilibrium_gas(&out);
     let read = |p: PathBuf| -> serde_json::Value {
         serde_json::from_str(&std::fs::read_to_string(p).expect("read")).expect("json")
     };
@@ -463,4 +494,70 @@ fn run_writes_one_row_per_window() {
         arg(&dir.join("bad")),
     ]);
     assert_eq!(bad.status.code(), Some(2), "{bad:?}");
+}
+
+/// `grainbox run`'s maps of the equilibrium scene (3 s on 20 mm cells) in `dir`, read
+/// from their pixels: the density and temperature maps are maps beside their colour bar,
+/// most of the map's rectangle on the palette and little "no data"; the density falls
+/// with height (barometric) and the temperature does not (isothermal); the velocity map
+/// has its arrows and, the gas having no flow, no ψ contour.
+fn maps_show_an_equilibrium_gas(dir: &std::path::Path) {
+    // Measured (seed 1): 98–99 % of the map's 160 × 557 pixels on the palette, 146–148
+    // levels, no "no data" pixel; the density's lower half 2.7 times as bright as its
+    // upper half, the temperature's 1.2 times; 1171 arrow pixels.
+    let is_a_map = |map: &MapPicture, file: &str| {
+        let what = format!("{file}: {}", map.describe());
+        assert_eq!(map.bar_width, 13, "{what}");
+        assert!(
+            map.map_pixels * 100 >= 80 * map.map_area,
+            "less than 80 % of the map on the palette: {what}"
+        );
+        assert!(map.map_pixels > 50_000, "{what}");
+        assert!(map.no_data * 20 <= map.map_area, "{what}");
+        assert!(map.levels >= 100, "{what}");
+        what
+    };
+    let density = read_map_picture(&dir.join("density.png"), Palette::Density);
+    let what = is_a_map(&density, "density.png");
+    let (lower, upper) = density.lower_upper;
+    assert!(lower > 2.0 * upper, "not denser at the bottom: {what}");
+    let temperature = read_map_picture(&dir.join("temperature.png"), Palette::Temperature);
+    let what = is_a_map(&temperature, "temperature.png");
+    let (lower, upper) = temperature.lower_upper;
+    assert!(
+        (0.5..2.0).contains(&(lower / upper)),
+        "not the same temperature below and above: {what}"
+    );
+    // The velocity map: arrow pixels (the arrow colour over the map's dark pane, at
+    // their opacity) and no contour pixel.
+    let img = image::open(dir.join("velocity.png"))
+        .expect("a PNG")
+        .to_rgb8();
+    let near = |p: &image::Rgb<u8>, c: egui::Color32| {
+        p.0.iter()
+            .zip([c.r(), c.g(), c.b()])
+            .all(|(a, b)| a.abs_diff(b) <= 8)
+    };
+    let arrow = grainbox::app::flow::ARROW_COLOUR;
+    let pane = [14.0, 14.0, 14.0];
+    let on_arrow = |p: &image::Rgb<u8>| {
+        let target = [arrow.r(), arrow.g(), arrow.b()].map(f64::from);
+        let a: Vec<f64> = (0..3)
+            .map(|k| (f64::from(p.0[k]) - pane[k]) / (target[k] - pane[k]))
+            .collect();
+        a[1] > 0.1 && (a[0] - a[1]).abs() < 0.05 && (a[2] - a[1]).abs() < 0.05
+    };
+    // Within the map's columns (the velocity map has the density map's frame): the
+    // legend's text is in the arrow colour too.
+    let (x0, x1) = density.map_columns;
+    let arrows = img
+        .enumerate_pixels()
+        .filter(|(x, _, p)| (x0..=x1).contains(x) && on_arrow(p))
+        .count();
+    let psi = img
+        .pixels()
+        .filter(|p| near(p, grainbox::app::flow::PSI_POS) || near(p, grainbox::app::flow::PSI_NEG))
+        .count();
+    assert!(arrows > 500, "velocity.png: {arrows} arrow pixels");
+    assert_eq!(psi, 0, "velocity.png: ψ contours of a gas without flow");
 }

@@ -18,10 +18,9 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use common::{grainbox, out_dir};
+use common::{Palette, grainbox, out_dir, read_map_picture};
 
 use egui_kittest::{SnapshotError, SnapshotOptions, try_image_snapshot_options};
-use grainbox::palette::NO_DATA;
 use grainbox::snapshot::{Backend, Rendered, Shot, View, render};
 use grainbox_core::{ParamKey, Setting};
 
@@ -291,86 +290,6 @@ fn backend_differences() {
     }
 }
 
-/// What a density view shows, read from its pixels: the map and its colour bar are the
-/// pixels of the density palette (`palette::density`: r = g, b = 0, black to yellow, ±1
-/// for rounding), in columns left to right: the map's cells, a gap, then the bar (the
-/// last run of columns). Cells without data have [`NO_DATA`] (grey) instead.
-struct DensityPicture {
-    /// Columns of the map (first, last), pixels.
-    map_columns: (u32, u32),
-    /// Width of the colour bar, pixels.
-    bar_width: u32,
-    /// Pixels of the map's rectangle (its columns, its first to last lit row).
-    map_area: usize,
-    /// Pixels of the map's rectangle in the density palette (black included).
-    map_pixels: usize,
-    /// Distinct brightness levels among the map's pixels.
-    levels: usize,
-    /// Mean brightness (0–255) of the map's lower and upper half.
-    lower_upper: (f64, f64),
-    /// Pixels of the whole picture coloured as "no data".
-    no_data: usize,
-}
-
-fn read_density_picture(path: &Path) -> DensityPicture {
-    let image = image::open(path).expect("a PNG").to_rgba8();
-    let on_palette = |p: &image::Rgba<u8>| {
-        let [r, g, b, _] = p.0;
-        r.abs_diff(g) <= 1 && b <= 1
-    };
-    // Columns with palette pixels (black background pixels aside: those with r > 0).
-    let lit = |x: u32| {
-        (0..image.height())
-            .any(|y| image.get_pixel(x, y).0[0] > 0 && on_palette(image.get_pixel(x, y)))
-    };
-    let columns: Vec<u32> = (0..image.width()).filter(|&x| lit(x)).collect();
-    let mut runs: Vec<(u32, u32)> = Vec::new();
-    for &x in &columns {
-        match runs.last_mut() {
-            Some(run) if run.1 + 1 == x => run.1 = x,
-            _ => runs.push((x, x)),
-        }
-    }
-    assert!(
-        runs.len() >= 2,
-        "{}: no map beside the colour bar (columns {runs:?})",
-        path.display()
-    );
-    let bar = runs[runs.len() - 1];
-    let map_columns = (runs[0].0, runs[runs.len() - 2].1);
-    // The map's rows: those with a lit palette pixel in the map's columns.
-    let in_map = |x: u32, y: u32| {
-        let p = image.get_pixel(x, y);
-        on_palette(p).then_some(p.0[0])
-    };
-    let rows: Vec<u32> = (0..image.height())
-        .filter(|&y| (map_columns.0..=map_columns.1).any(|x| in_map(x, y).is_some_and(|v| v > 0)))
-        .collect();
-    let (top, bottom) = (rows[0], rows[rows.len() - 1]);
-    let mut levels = [false; 256];
-    let (mut sums, mut counts) = ([0.0; 2], [0usize; 2]);
-    for y in top..=bottom {
-        let half = usize::from(y > (top + bottom) / 2);
-        for x in map_columns.0..=map_columns.1 {
-            if let Some(v) = in_map(x, y) {
-                levels[usize::from(v)] = true;
-                sums[half] += f64::from(v);
-                counts[half] += 1;
-            }
-        }
-    }
-    let no_data = image.pixels().filter(|p| p.0[..3] == NO_DATA).count();
-    DensityPicture {
-        map_columns,
-        bar_width: bar.1 - bar.0 + 1,
-        map_area: ((map_columns.1 - map_columns.0 + 1) * (bottom - top + 1)) as usize,
-        map_pixels: counts[0] + counts[1],
-        levels: levels.iter().filter(|&&l| l).count(),
-        lower_upper: (sums[1] / counts[1] as f64, sums[0] / counts[0] as f64),
-        no_data,
-    }
-}
-
 #[test]
 fn the_snapshot_command_writes_the_png_it_is_asked_for() {
     let dir = out_dir("snapshot-cli");
@@ -411,14 +330,9 @@ fn the_snapshot_command_writes_the_png_it_is_asked_for() {
     // half 2.8–7.6 times as bright as the upper half (the gas settles under gravity;
     // seed 1: 2.77), 2–216 pixels of cells faded all the way to "no data" (≤ 2 % of the
     // map).
-    let map = read_density_picture(&out);
-    let (x0, x1) = map.map_columns;
+    let map = read_map_picture(&out, Palette::Density);
     let (lower, upper) = map.lower_upper;
-    let what = format!(
-        "map columns {x0}..={x1}, colour bar {} px, {} map pixels, {} levels, lower/upper \
-         half {lower:.1}/{upper:.1}, {} \"no data\" pixels",
-        map.bar_width, map.map_pixels, map.levels, map.no_data
-    );
+    let what = map.describe();
     assert_eq!(map.bar_width, 12, "{what}");
     assert!(
         map.map_pixels * 100 >= 45 * map.map_area,
