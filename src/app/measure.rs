@@ -232,6 +232,14 @@ impl Measure {
         self.refresh(sim, settings, true);
     }
 
+    /// Makes the next [`refresh`](Self::refresh) due, as if [`REFRESH_SECONDS`] of wall
+    /// time had passed since the last one: tests run frames that refresh on their own,
+    /// whatever the wall clock.
+    #[cfg(test)]
+    pub fn make_refresh_due(&mut self) {
+        self.last_refresh = None;
+    }
+
     /// Recomputes the maps and the analysis when [`REFRESH_SECONDS`] have passed (or
     /// `force`), spread over two calls (fields, then their analysis) so that no single
     /// frame pays for both. A parameter change of `sim` or new field settings restart the

@@ -206,9 +206,12 @@ fn running_frames_advance_the_simulation_and_draw_the_maps() {
             .fields
             .span
     };
+    // Each frame as if a refresh interval of wall time had passed since the last (the app
+    // spaces them by wall time): the frames take the fields and analyse them by
+    // themselves, every other frame, whatever the wall clock.
     for _ in 0..30 {
+        h.state().session().a.measure.make_refresh_due();
         h.step();
-        std::thread::sleep(std::time::Duration::from_millis(10));
     }
     let painted: Vec<egui::TextureId> = h
         .output()
