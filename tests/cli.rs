@@ -1,6 +1,6 @@
 //! `grainbox bench core` prints its event mix, and `grainbox bench effects` and
-//! `grainbox bench accuracy` write their files with the documented headers (tiny settings,
-//! so this runs in seconds in the dev profile).
+//! `grainbox bench accuracy` write their files with the documented headers and numbers
+//! that hold together (tiny settings, so this runs in seconds in the dev profile).
 
 mod common;
 
@@ -35,6 +35,14 @@ fn bench_effects_writes_effects_csv() {
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(&rows[0][..2], &["none", "bare"]);
+    // Every measurement runs a clone of its configuration's warmed state for the same
+    // simulated time, so its events per simulated second are exact, not timed. An effect
+    // that is off is the bare engine with its key set to the off value (and its other
+    // knob, if any, at a costly one): it must do exactly the bare engine's events. So
+    // must field sampling, which adds no event (gravity off is another gas).
+    let events_per_sim_s = |r: &[&str]| -> f64 { r[5].parse().expect("a number") };
+    let bare = events_per_sim_s(&rows[0]);
+    assert!(bare > 0.0, "{csv}");
     for effect in [
         "gravity",
         "disk-disk-inelasticity",
@@ -53,6 +61,13 @@ fn bench_effects_writes_effects_csv() {
                 .unwrap_or_else(|| panic!("no {effect},{state} row in\n{csv}"));
             let speed: f64 = row[2].parse().expect("a number");
             assert!(speed > 0.0, "{row:?}");
+            if effect != "gravity" && (state == "off" || effect == "field-sampling") {
+                assert_eq!(
+                    events_per_sim_s(row),
+                    bare,
+                    "{effect},{state} does other events than the bare engine: {row:?}"
+                );
+            }
         }
     }
 }
