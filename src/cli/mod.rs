@@ -5,12 +5,6 @@
 
 mod args;
 mod bench;
-mod bench_accuracy;
-mod bench_app;
-mod bench_effects;
-mod bench_friction;
-mod bench_picture;
-mod bench_queue;
 mod canvas;
 mod fields_out;
 mod maps_png;

@@ -35,7 +35,8 @@ use std::time::Instant;
 use clap::Args;
 
 use super::CliError;
-use super::args;
+use super::stats::{median, spread};
+use crate::cli::args;
 use grainbox_core::scenes::paper_scene;
 use grainbox_core::{
     BaseModel, NoSampler, ParamKey, ParamValue, Sampler, Setting, SimParams, Simulation,
@@ -255,27 +256,6 @@ fn measure_one(c: &Config, time: f64) -> (f64, f64, f64) {
     (span / wall, events / wall, events / span)
 }
 
-fn median(v: &[f64]) -> f64 {
-    let mut s = v.to_vec();
-    s.sort_by(f64::total_cmp);
-    let k = s.len() / 2;
-    if s.is_empty() {
-        f64::NAN
-    } else if s.len() % 2 == 1 {
-        s[k]
-    } else {
-        0.5 * (s[k - 1] + s[k])
-    }
-}
-
-/// (median, spread = (max − min)/median) of `v`.
-fn stats(v: &[f64]) -> (f64, f64) {
-    let m = median(v);
-    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    (m, (hi - lo) / m)
-}
-
 /// The CSV header of effects.csv.
 pub const HEADER: &str = "effect,state,sim_s_per_wall_s,spread,events_per_wall_s,\
 events_per_sim_s,vs_bare,repeats,settings";
@@ -330,7 +310,8 @@ pub fn bench_effects(args: &EffectsArgs) -> Result<(), CliError> {
         "effect", "state", "sim s/wall s", "spread", "Mev/wall s", "ev/sim s", "vs bare"
     );
     for c in &configs {
-        let (speed, spread) = stats(&c.results.iter().map(|r| r.0).collect::<Vec<_>>());
+        let speeds: Vec<f64> = c.results.iter().map(|r| r.0).collect();
+        let (speed, spread) = (median(&speeds), spread(&speeds));
         let ev_wall = median(&c.results.iter().map(|r| r.1).collect::<Vec<_>>());
         let ev_sim = median(&c.results.iter().map(|r| r.2).collect::<Vec<_>>());
         let ratio = speed / bare_speed;
@@ -363,7 +344,7 @@ pub fn bench_effects(args: &EffectsArgs) -> Result<(), CliError> {
         );
     }
     csv.flush()?;
-    let (_, bare_spread) = stats(&configs[0].results.iter().map(|r| r.0).collect::<Vec<_>>());
+    let bare_spread = spread(&configs[0].results.iter().map(|r| r.0).collect::<Vec<_>>());
     // Gravity's off row changes the gas, so it is not a same-work comparison.
     let worst_off = configs
         .iter()

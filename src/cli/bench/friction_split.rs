@@ -7,6 +7,7 @@
 use std::time::Instant;
 
 use super::CliError;
+use super::stats::upper_median;
 use grainbox_core::{ParamKey, SimParams, Simulation};
 
 /// Simulated seconds of warm-up before the switch (the friction gas settles in ~20 s).
@@ -75,8 +76,7 @@ pub fn friction_split() -> Result<(), CliError> {
     );
     let mut ms = [0.0; 4];
     for (k, (name, _)) in cases.iter().enumerate() {
-        wall[k].sort_by(f64::total_cmp);
-        ms[k] = wall[k][ROUNDS / 2] * 1e3;
+        ms[k] = upper_median(&wall[k]) * 1e3;
         println!(
             "{name:<44} {:>14.2} {:>12.0} {:>12.0}",
             ms[k],

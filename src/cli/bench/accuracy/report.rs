@@ -11,6 +11,7 @@ use crate::app::accuracy::prices::{
     self, Choice, NoiseLaw, PresetPrice, Prices, TARGETS, TargetPrice, bias_text, pct, seconds,
 };
 use crate::cli::CliError;
+use crate::cli::bench::stats::{finite_upper_median, range};
 use crate::cli::plot::{Curve, Panel, error_panels};
 use grainbox_measure::bias::{Part, Split, split, split_scalar};
 
@@ -411,14 +412,6 @@ fn table(rows: &[&Analysed<'_>], fine: bool) -> String {
     s
 }
 
-/// Median of `v` (NaN when empty).
-fn median(v: &[f64]) -> f64 {
-    let mut v: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
-    v.sort_by(f64::total_cmp);
-    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
-}
-
-/// accuracy.md.
 fn markdown(
     args: &AccuracyArgs,
     scale: f64,
@@ -533,9 +526,9 @@ fn markdown(
         s,
         "\n**Warm-up.** Every run averages from the moment the relaxation criterion says the \
          gas has settled (median {:.1} s after the start, {} to {}; {} gave up).",
-        median(&m.settled),
-        seconds(m.settled.iter().copied().fold(f64::INFINITY, f64::min)),
-        seconds(m.settled.iter().copied().fold(0.0, f64::max)),
+        finite_upper_median(&m.settled),
+        seconds(range(&m.settled).0),
+        seconds(range(&m.settled).1),
         m.gave_up
     );
     s

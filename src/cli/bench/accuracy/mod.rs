@@ -45,7 +45,7 @@ use clap::Args;
 use rayon::prelude::*;
 
 use super::CliError;
-use super::args::{self, Setting, apply};
+use crate::cli::args::{self, Setting, apply};
 use grainbox_core::{Scene, SimParams};
 use grainbox_measure::fields::FieldConfig;
 use runs::{Done, Job};

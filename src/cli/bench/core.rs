@@ -1,49 +1,21 @@
-//! `grainbox bench core`: speed of the event loop on fixed scenes (one core); the
-//! `effects`, `accuracy`, `frame` and `presets` suites live in their own modules.
+//! `grainbox bench core`: speed of the event loop on fixed scenes (one core); its
+//! `friction-split` and `queue` measurements live in [`super::friction_split`] and
+//! [`super::queue`].
 
 use std::time::Instant;
 
+use clap::Args;
 use clap::builder::PossibleValuesParser;
-use clap::{Args, Subcommand};
 
 use super::CliError;
 use grainbox_core::scenes::{dense_elastic, paper_scene};
 use grainbox_core::{SimParams, Simulation};
 
-/// Which benchmark.
-// Parsed once per process: the size of its largest variant (a scene's parameters) costs
-// nothing.
-#[allow(clippy::large_enum_variant)]
-#[derive(Subcommand, Debug)]
-pub enum Suite {
-    /// Event-loop speed: dense elastic disks, the paper scene, scaling with N.
-    Core(CoreArgs),
-    /// What each effect costs on the paper scene, on and off: DIR/effects.csv.
-    Effects(super::bench_effects::EffectsArgs),
-    /// Error of the maps against wall time for every accuracy knob: DIR/accuracy.{csv,png,md}.
-    Accuracy(super::bench_accuracy::AccuracyArgs),
-    /// Wall time from opening, or from a change, until the app's flow picture matches the
-    /// converged one: DIR/picture.csv and the reference flows.
-    Picture(super::bench_picture::PictureArgs),
-    /// The app's frame CPU time at N = 4000 (headless, no GPU), and where a frame goes.
-    Frame(super::bench_app::FrameArgs),
-    /// What each accuracy preset of the app costs in wall time, and the error it reaches.
-    Presets(super::bench_app::PresetArgs),
-}
-
-/// Flags of `grainbox bench`.
-#[derive(Args, Debug)]
-pub struct BenchArgs {
-    /// The benchmark to run.
-    #[command(subcommand)]
-    pub suite: Suite,
-}
-
 /// Flags of `grainbox bench core`.
 #[derive(Args, Debug)]
 pub struct CoreArgs {
     /// Wall seconds per measurement.
-    #[arg(long, default_value_t = 3.0, value_parser = super::args::positive)]
+    #[arg(long, default_value_t = 3.0, value_parser = crate::cli::args::positive)]
     pub seconds: f64,
     /// Run exactly this many events per measurement instead of `--seconds` (for
     /// instruction counts under `valgrind --tool=callgrind`, which do not depend on the
@@ -148,22 +120,13 @@ fn row(name: &str, m: &Measured) {
     );
 }
 
-/// Runs `grainbox bench`.
-pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
-    match &args.suite {
-        Suite::Core(a) => {
-            let span = match a.events {
-                Some(n) => Span::Events(n),
-                None => Span::Seconds(a.seconds),
-            };
-            core(span, a.only.as_deref())
-        }
-        Suite::Effects(a) => super::bench_effects::bench_effects(a),
-        Suite::Accuracy(a) => super::bench_accuracy::bench_accuracy(a),
-        Suite::Picture(a) => super::bench_picture::bench_picture(a),
-        Suite::Frame(a) => super::bench_app::bench_frame(a),
-        Suite::Presets(a) => super::bench_app::bench_presets(a),
-    }
+/// Runs `grainbox bench core`.
+pub fn bench_core(args: &CoreArgs) -> Result<(), CliError> {
+    let span = match args.events {
+        Some(n) => Span::Events(n),
+        None => Span::Seconds(args.seconds),
+    };
+    core(span, args.only.as_deref())
 }
 
 fn core(span: Span, only: Option<&str>) -> Result<(), CliError> {
@@ -223,7 +186,7 @@ fn core(span: Span, only: Option<&str>) -> Result<(), CliError> {
         );
     }
     if wanted("friction-split") {
-        super::bench_friction::friction_split()?;
+        super::friction_split::friction_split()?;
     }
     if !wanted("queue") {
         return Ok(());
@@ -231,7 +194,7 @@ fn core(span: Span, only: Option<&str>) -> Result<(), CliError> {
     println!();
     println!("queue, hold workload (M holds/s)   tournament tree  binary heap  calendar (core)");
     for n in [1_000, 10_000, 100_000] {
-        let r = super::bench_queue::hold_rates(n, 3_000_000);
+        let r = super::queue::hold_rates(n, 3_000_000);
         println!(
             "N = {n:<8}                        {:>15.2} {:>12.2} {:>16.2}",
             r.tree, r.heap, r.calendar

@@ -47,16 +47,16 @@ pub const FRAME: f64 = 1.0 / 60.0;
 #[derive(Args, Debug)]
 pub struct PictureArgs {
     /// Simulated seconds each reference averages (after it has settled).
-    #[arg(long, default_value_t = 300.0, value_parser = super::args::positive)]
+    #[arg(long, default_value_t = 300.0, value_parser = crate::cli::args::positive)]
     pub reference_time: f64,
     /// Seed of the app's runs (the references use 1000 + this).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Longest wall time a case may take before it counts as not reached, s.
-    #[arg(long, default_value_t = 60.0, value_parser = super::args::positive)]
+    #[arg(long, default_value_t = 60.0, value_parser = crate::cli::args::positive)]
     pub timeout: f64,
     /// Wall seconds of the core-speed measurement.
-    #[arg(long, default_value_t = 3.0, value_parser = super::args::positive)]
+    #[arg(long, default_value_t = 3.0, value_parser = crate::cli::args::positive)]
     pub speed_seconds: f64,
     /// Output directory: picture.csv and the references.
     #[arg(long, default_value = "target/bench-picture")]
