@@ -151,8 +151,7 @@ impl ParamError {
 /// Below this disk-disk restitution the collapse guards may not both be off (tc = v_el = 0
 /// is refused): the more inelastic the disks, the fewer in a row collapse (McNamara &
 /// Young), and strongly inelastic disks do so in any dense spot within a few collision
-/// times (on the old code a dense driven gas with α = 0.2 and both guards off reached only
-/// t = 0.07 s in 10⁶ events). Above it a collapse is possible too, in dense piles; the
+/// times. Above it a collapse is possible too, in dense piles; the
 /// stall detector then stops the run ([`crate::RunEnd::Stalled`]).
 pub const ALPHA_UNGUARDED: f64 = 0.5;
 

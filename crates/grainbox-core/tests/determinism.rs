@@ -32,28 +32,8 @@ fn scripted_run(seed: u64) -> u64 {
 /// The golden hash of `scripted_run(42)`: equal on every platform (f64 arithmetic is
 /// IEEE, transcendental functions come from `libm`, the random stream from PCG).
 ///
-/// Changed by issue 13 (was 0x0f1b_c185_30e6_01df): the piston's contact search now runs
-/// only inside the piston's band, from analytic entry times, instead of walking the whole
-/// flight above it; it reaches the same roots by other steps, so contact times differ in
-/// their last bits. With the old search put back the old hash comes out unchanged, and
-/// scenes without a piston keep their hashes.
-///
-/// Changed by issue 14 (was 0x59b2_8231_883e_8601): the run's last step turns friction
-/// on, and friction is now exact by default (closed-form drag in every flight) instead
-/// of a 1 ms ticker. With `friction_dt = 1e-3` (the old ticker) the old hash comes out
-/// unchanged, and runs without friction keep their hashes and observables bit for bit
-/// (checked on the experiment, paper, piston, pile and dense scenes against 7592cf4).
-/// Changed again within issue 14 (was 0x8478_3181_e067_64ed): under drag the pairs'
-/// roots are compared in τ and one time is computed for the earliest, and flights use
-/// series for the drag factors below γt = 1: the same trajectories to rounding, other
-/// last bits. Changed a third time within issue 14 (was 0xc75e_feb9_c71a_a1eb): the
-/// neighbours of a disk are flown under drag on one shared decay clock (`drag_frame.rs`:
-/// e^(−γ(t−s₀)) kept per disk, s₀ the last multiple of 1/γ, instead of one exponential
-/// per flight), again the same trajectories to rounding. Changed a fourth time, after
-/// issue 14 (was 0x86c6_f441_a3c5_36d8): under drag the cell crossings are found in τ
-/// (`drag::rise_tau`, `drag::fall_tau`: Newton from the bounding parabolas) instead of by
-/// conservative advancement in t, the same edges to rounding; runs without friction keep
-/// their hashes.
+/// It changes whenever any disk's trajectory changes in its last bits (a contact time, a
+/// flight, the random stream); `git log -p` on this line has each change and its reason.
 const GOLDEN: u64 = 0x0108_d9a1_015a_864e;
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]

@@ -126,10 +126,9 @@ fn corners_of_tilted_walls() {
 
 /// A slow piston (Γ ≪ 1) that the disks come to rest on.
 ///
-/// Stalls today: after t ≈ 0.16 s the disks pile on the piston and a chunk of 1e5 events
-/// advances time by 1.5e-4 s (seed 8, chunk 5), 23 times faster than one event per disk
-/// per tc; three quarters of them disk-disk contacts inside the pile. Issue 13's
-/// resting-contact treatment is what it waits for.
+/// After t ≈ 0.16 s the disks pile on the piston; the resting contacts (`resting.rs`) let
+/// them ride it at rest, so every chunk still advances the clock by at least one event per
+/// disk per tc, instead of spending its events on disk-disk contacts inside the pile.
 #[test]
 fn low_frequency_piston_with_resting_disks() {
     let p = SimParams {
