@@ -33,8 +33,6 @@ pub mod web;
 pub mod world;
 
 #[cfg(test)]
-mod accuracy_tests;
-#[cfg(test)]
 mod tests;
 
 use std::cell::RefCell;

@@ -6,12 +6,12 @@
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 
-use super::GrainboxApp;
-use super::accuracy::{Convergence, Estimate, Preset, estimate};
-use super::maps::MapKind;
-use super::readouts::world_readouts;
-use super::state::Settings;
-use super::tests::{harness, small_paused};
+use super::{Convergence, Estimate, Preset, estimate};
+use crate::app::GrainboxApp;
+use crate::app::maps::MapKind;
+use crate::app::readouts::world_readouts;
+use crate::app::state::Settings;
+use crate::app::tests::{harness, small_paused};
 use grainbox_measure::fields::Averaging;
 
 /// Advances A (and B) until `t` simulated seconds have been averaged since the gas
@@ -78,10 +78,13 @@ fn the_stderr_toggle_switches_what_the_maps_show() {
             .filter(|&k| kind.value(f, k).is_finite())
             .count();
         assert!(shown > 10, "{kind:?}: {shown} cells with an error");
-        let image = super::maps::map_image(f, kind);
-        assert_ne!(image, super::maps::map_image(f, kind.with_error(false)));
+        let image = crate::app::maps::map_image(f, kind);
+        assert_ne!(
+            image,
+            crate::app::maps::map_image(f, kind.with_error(false))
+        );
     }
-    assert!(super::url::query_from_settings(&s.settings).contains("stderr=1"));
+    assert!(crate::app::url::query_from_settings(&s.settings).contains("stderr=1"));
 }
 
 #[test]
@@ -122,7 +125,7 @@ fn picking_a_preset_reaches_the_sampler() {
         assert_eq!(c.dt, k.dt);
         assert_eq!(c.cell, k.cell);
         assert_eq!(c.averaging, Averaging::Window { seconds: k.window });
-        assert!(super::url::query_from_settings(&s.settings).contains("preset=quick"));
+        assert!(crate::app::url::query_from_settings(&s.settings).contains("preset=quick"));
     }
     // Its price is shown next to it.
     let price = Preset::QuickLook.price_text();
@@ -156,7 +159,7 @@ fn accuracy_url_keys_apply_and_bad_ones_are_shown() {
         s.a.measure.sampler_config().dt,
         Preset::Classroom.knobs().dt
     );
-    let q = super::url::query_from_settings(&s.settings);
+    let q = crate::app::url::query_from_settings(&s.settings);
     assert!(q.contains("preset=classroom&stderr=1"), "{q}");
 }
 

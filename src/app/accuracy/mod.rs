@@ -20,6 +20,8 @@ pub use grainbox_measure::fields::Convergence;
 use prices::PresetPrice;
 use prices_table::{MEASURED, PRICES};
 
+#[cfg(test)]
+mod app_tests;
 pub mod prices;
 mod prices_table;
 use grainbox_measure::fields::DEFAULT_DT;
