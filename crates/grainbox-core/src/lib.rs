@@ -36,6 +36,10 @@ pub mod effects;
 pub mod event_timing;
 pub mod flight;
 pub mod geometry;
+// The binary heap the calendar queue replaced: the reference of the calendar's tests and
+// of `grainbox bench core --only queue`, not part of the core's API.
+#[cfg(any(test, feature = "reference-heap"))]
+#[doc(hidden)]
 pub mod heap;
 pub mod observables;
 pub mod params;
