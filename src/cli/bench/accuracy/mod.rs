@@ -46,7 +46,7 @@ use rayon::prelude::*;
 
 use super::CliError;
 use crate::cli::args::{self, Setting, apply};
-use grainbox_core::{Scene, SimParams};
+use grainbox_core::{BaseModel, ParamKey, ParamValue, Scene, SimParams};
 use grainbox_measure::fields::FieldConfig;
 use runs::{Done, Job};
 
@@ -210,9 +210,15 @@ struct Plan {
     reference: Vec<FieldConfig>,
 }
 
-fn set(mut p: SimParams, key: &str, value: &str) -> Result<SimParams, CliError> {
-    p.set(key, value)
-        .map_err(|e| CliError::BadInput(format!("{key}={value}: {e}")))?;
+/// `p` with `key` set to `value`.
+fn set(
+    mut p: SimParams,
+    key: ParamKey,
+    value: impl Into<ParamValue>,
+) -> Result<SimParams, CliError> {
+    let s = Setting::new(key, value);
+    p.apply(s)
+        .map_err(|e| CliError::BadInput(format!("{s}: {e}")))?;
     Ok(p)
 }
 
@@ -231,12 +237,12 @@ fn plan(scene: SimParams, scale: f64) -> Result<Plan, CliError> {
     let mut fan = vec![default_field];
     let mut rows = Vec::new();
     let mut sets: Vec<PhysicsSet> = Vec::new();
-    let friction = set(scene, "friction", &FRICTION.to_string())?;
+    let friction = set(scene, ParamKey::Friction, FRICTION)?;
     // The friction reference first.
     let friction_time = FRICTION_TIME * scale;
     sets.push(PhysicsSet {
-        params: set(set(friction, "tc", "0")?, "v_el", "0")
-            .and_then(|p| set(p, "friction_dt", &FRICTION_REFERENCE_DT.to_string()))?,
+        params: set(set(friction, ParamKey::Tc, 0.0)?, ParamKey::VEl, 0.0)
+            .and_then(|p| set(p, ParamKey::FrictionDt, FRICTION_REFERENCE_DT))?,
         time: FRICTION_REFERENCE_TIME * scale,
         field: default_field,
         seeds_from: REFERENCE_SEEDS,
@@ -318,12 +324,12 @@ fn plan(scene: SimParams, scale: f64) -> Result<Plan, CliError> {
     }
     let tc = scene.tc;
     for v in [tc, 1e-4, 1e-3] {
-        let p = set(scene, "tc", &v.to_string())?;
+        let p = set(scene, ParamKey::Tc, v)?;
         row("tc_s", fmt(v), v, Knob, p, default_field, t, Exact, f, s);
     }
     let v_el = scene.v_el;
     for v in [v_el, 10.0, 50.0] {
-        let p = set(scene, "v_el", &v.to_string())?;
+        let p = set(scene, ParamKey::VEl, v)?;
         row(
             "v_el_mm_s",
             fmt(v),
@@ -338,7 +344,7 @@ fn plan(scene: SimParams, scale: f64) -> Result<Plan, CliError> {
         );
     }
     for dt in [0.1, 0.03, 0.01] {
-        let p = set(friction, "friction_dt", &dt.to_string())?;
+        let p = set(friction, ParamKey::FrictionDt, dt)?;
         let time = friction_time;
         row(
             "friction_dt_s",
@@ -369,7 +375,7 @@ fn plan(scene: SimParams, scale: f64) -> Result<Plan, CliError> {
             s,
         );
     }
-    let piston = set(scene, "base", "piston")?;
+    let piston = set(scene, ParamKey::Base, BaseModel::Piston)?;
     row(
         "model",
         "base=piston".into(),
@@ -441,7 +447,7 @@ pub fn bench_accuracy(args: &AccuracyArgs) -> Result<(), CliError> {
         args.scale
     };
     let scene = apply(args.scene.params, &args.sets)?;
-    let exact = set(set(scene, "tc", "0")?, "v_el", "0")?;
+    let exact = set(set(scene, ParamKey::Tc, 0.0)?, ParamKey::VEl, 0.0)?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| CliError::Io(format!("cannot create {}: {e}", args.out.display())))?;
     let clock = Instant::now();
