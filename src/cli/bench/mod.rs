@@ -1,6 +1,13 @@
 //! `grainbox bench SUITE`: one module per sub-command (`core`, `effects`, `accuracy`,
 //! `picture`, `frame`, `presets`), the two parts of `core` that are benchmarks of their
 //! own (`friction_split`, `queue`), and the statistics they all report ([`stats`]).
+//!
+//! # Adding a benchmark
+//! A file here named after its sub-command, with its flags (a clap `Args` struct) and
+//! the function that runs it; a variant of [`Suite`] (its doc is the `--help` line) and
+//! an arm in [`bench`]; medians, ranges and spreads from [`stats`], so that its numbers
+//! mean what the other suites' do; a run on small settings in `tests/cli.rs`; its
+//! figures, with the command that reproduces them, in docs/benchmarks.md.
 
 mod accuracy;
 mod core;
