@@ -405,7 +405,12 @@ fn a_snapshot_of_a_stalling_run_is_an_error_not_a_picture() {
     for set in STALLING {
         args.extend(["--set", set]);
     }
-    args.extend(["--size", "320x240", "--out", out.to_str().expect("a UTF-8 path")]);
+    args.extend([
+        "--size",
+        "320x240",
+        "--out",
+        out.to_str().expect("a UTF-8 path"),
+    ]);
     let run = grainbox(&args);
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(!run.status.success(), "exit 0 for a stalled run: {stderr}");

@@ -810,7 +810,9 @@ mod tests {
         let stall = s.a.stall().expect("the pile stalls");
         assert!(stall.contains("collapse guards are off"), "{stall}");
         assert!(
-            s.notices.iter().any(|n| n.contains(STALL_NOTICE) && n.starts_with("A: ")),
+            s.notices
+                .iter()
+                .any(|n| n.contains(STALL_NOTICE) && n.starts_with("A: ")),
             "{:?}",
             s.notices
         );

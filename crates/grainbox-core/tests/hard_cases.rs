@@ -385,7 +385,12 @@ fn live_changes_under_stress() {
             v.is_clean(),
             "{chunk} events after {key}={value}, from t = {t0}: {v:?} ({end:?})"
         );
-        assert_ne!(end, RunEnd::Stalled, "after {key}={value}: {:?}", sim.stall());
+        assert_ne!(
+            end,
+            RunEnd::Stalled,
+            "after {key}={value}: {:?}",
+            sim.stall()
+        );
         if end == RunEnd::Idle {
             // All at rest on a fixed floor: a change later sets them flying again.
             assert_eq!(sim.resting(), sim.len());
@@ -407,7 +412,11 @@ fn live_changes_under_stress() {
     );
     assert!(changes > 1000, "{changes} changes");
     // Measured: t = 74 s, the slowest window 9.8 times its floor.
-    assert!(sim.time() > 20.0, "1e6 events reached only t = {} s", sim.time());
+    assert!(
+        sim.time() > 20.0,
+        "1e6 events reached only t = {} s",
+        sim.time()
+    );
 }
 
 /// One collapse guard off at a time (tc = 0 with v_el = 0.1 mm/s, or v_el = 0 with

@@ -21,7 +21,10 @@ fn piston_gas(amp: f64, freq: f64) -> Simulation {
 /// The base's velocity now, mm/s (runs here stay below the first shift of the time
 /// origin, so local time is global time).
 fn base_velocity(sim: &Simulation) -> f64 {
-    assert!(sim.time() < 60.0, "local time = global time only before the first shift");
+    assert!(
+        sim.time() < 60.0,
+        "local time = global time only before the first shift"
+    );
     sim.effects().base().expect("a base").velocity(sim.time())
 }
 
@@ -38,7 +41,11 @@ fn an_amplitude_change_waits_for_the_piston() {
         sim.advance(dt);
     }
     sim.set(ParamKey::Amp, 0.5).expect("valid");
-    assert_eq!(sim.params().amp, 2.5, "the old amplitude holds while the piston is low");
+    assert_eq!(
+        sim.params().amp,
+        2.5,
+        "the old amplitude holds while the piston is low"
+    );
     let fastest = 2.5 * 2.0 * std::f64::consts::PI * freq;
     let (t0, mut h) = (sim.time(), sim.base_height());
     let mut applied = None;
@@ -60,7 +67,10 @@ fn an_amplitude_change_waits_for_the_piston() {
         }
     }
     let after = applied.expect("the new amplitude applies");
-    assert!(after <= 1.0 / freq, "applied {after} s after it was asked for");
+    assert!(
+        after <= 1.0 / freq,
+        "applied {after} s after it was asked for"
+    );
 }
 
 /// A frequency change 45 → 30 Hz takes effect: over the next periods the base's speed
@@ -133,5 +143,8 @@ fn one_disk_bounces_off_a_side_wall_and_the_piston_by_the_law() {
             }
         }
     }
-    assert!(wall >= 2 && piston >= 2, "{wall} wall and {piston} piston contacts checked");
+    assert!(
+        wall >= 2 && piston >= 2,
+        "{wall} wall and {piston} piston contacts checked"
+    );
 }

@@ -65,7 +65,7 @@ pub use top_wall::TopWall;
 
 use crate::flight::Flight;
 use crate::geometry::BoxGeometry;
-use crate::params::SimParams;
+use crate::params::{BaseModel, SimParams};
 
 /// Name of the field-sampling effect in summaries and benchmarks: it lives with the
 /// caller (grainbox-measure's `FieldSampler`), not in [`Effects`].
@@ -84,9 +84,14 @@ pub struct Effects {
     pub locals: Locals,
     /// Friction during flight (exact or time-stepped), when γ > 0.
     pub friction: Option<Friction>,
-    /// Whether disks may come to rest (`resting.rs`): resting contacts on (`rest`) and
-    /// gravity on. In an elastic scene only a disk at rest to round-off rests.
+    /// Whether disks may come to rest (`resting.rs`): resting contacts on (`rest`),
+    /// gravity on, and something that can hold a disk up (a base that is not the thermal
+    /// wall, or leaning side walls): with a thermal base between vertical walls no disk
+    /// can ever rest, and the resting code is skipped. In an elastic scene only a disk at
+    /// rest to round-off rests.
     pub resting: bool,
+    /// How disks fly between events ([`Effects::flight`]), fixed with the effects.
+    flight: Flight,
 }
 
 impl Effects {
@@ -105,6 +110,7 @@ impl Effects {
             locals.push(Local::TopWall(TopWall { plane }));
         }
         locals.push(Local::Base(Base::new(p, piston_phase)));
+        let friction = (p.friction > 0.0).then(|| Friction::new(p.friction, p.friction_dt));
         Self {
             gravity: p.g_eff(),
             disk_disk: DiskDisk {
@@ -112,18 +118,21 @@ impl Effects {
             },
             guard: CollapseGuard::new(p.tc, p.v_el, p.dissipative()),
             locals,
-            friction: (p.friction > 0.0).then(|| Friction::new(p.friction, p.friction_dt)),
-            resting: p.rest && p.g_eff() > 0.0,
+            friction,
+            resting: p.rest
+                && p.g_eff() > 0.0
+                && (p.base != BaseModel::Thermal || p.wall_angle != 0.0),
+            flight: Flight {
+                g: p.g_eff(),
+                gamma: friction.map_or(0.0, |f| f.drag()),
+            },
         }
     }
 
     /// How disks fly between events: gravity, and the exact friction's drag if on.
     #[inline(always)]
     pub fn flight(&self) -> Flight {
-        Flight {
-            g: self.gravity,
-            gamma: self.friction.map_or(0.0, |f| f.drag()),
-        }
+        self.flight
     }
 
     /// The base, if the scene has one.
