@@ -799,7 +799,7 @@ mod tests {
     #[test]
     fn a_stall_in_the_frames_is_noticed_and_reported() {
         let mut s = Session::new(stalling());
-        let wall = std::cell::Cell::new(0.0);
+        let wall = Cell::new(0.0);
         for _ in 0..400 {
             wall.set(wall.get() + 0.02);
             s.frame(&|| wall.get());
