@@ -257,13 +257,15 @@ fn running_frames_advance_the_simulation_and_draw_the_maps() {
     );
     let inside = (0..f.nx * f.ny).filter(|&k| f.open_area[k] > 0.0).count();
     let images = recorder.0.lock().unwrap_or_else(|e| e.into_inner());
-    // Cells without data, allowed: none for ν; for T (which needs a few samples and
-    // batches) 13 of 1080 after 10.4 s, all near the top.
+    // Cells without data, allowed: for ν 1 % (measured: none on a quiet machine, 3 of
+    // 1080 near the top when a parallel build slowed the frames, whose steps follow the
+    // wall clock); for T (which needs a few samples and batches) 13 of 1080 after 10.4 s,
+    // all near the top.
     let [r, g, b] = NO_DATA;
     for ((id, kind), allowed) in painted
         .iter()
         .zip([MapKind::Density, MapKind::Temperature])
-        .zip([0, inside / 20])
+        .zip([inside / 100, inside / 20])
     {
         let image = images.get(id).expect("the texture was uploaded");
         assert_eq!(

@@ -526,6 +526,7 @@ mod tests {
         match (key, text.parse::<f64>()) {
             ("base", _) => "piston".into(),
             ("top", _) => "open".into(),
+            ("rest", _) => "off".into(),
             ("n", _) => (scene.n - 1).to_string(),
             (_, Ok(0.0)) => "0.5".into(),
             (_, Ok(v)) => (0.9 * v).to_string(),
