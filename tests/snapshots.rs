@@ -401,7 +401,15 @@ fn a_snapshot_of_a_stalling_run_is_an_error_not_a_picture() {
     let out = dir.join("stalled.png");
     let _ = std::fs::remove_file(&out);
     let _gpu = GPU.lock().unwrap_or_else(|e| e.into_inner());
-    let mut args = vec!["snapshot", "--scene", "experiment", "--time", "20"];
+    let mut args = vec![
+        "snapshot",
+        "--scene",
+        "experiment",
+        "--view",
+        "density",
+        "--time",
+        "20",
+    ];
     for set in STALLING {
         args.extend(["--set", set]);
     }

@@ -1,7 +1,7 @@
 //! Same seed and same sequence of changes: bit-identical trajectories, natively and on
 //! wasm32 (this file also runs under `wasm-bindgen-test` in node; see scripts/test).
 
-use grainbox_core::{BaseModel, Gravity, ParamKey, SimParams, Simulation};
+use grainbox_core::{BaseModel, Gravity, ParamKey, SimParams, Simulation, TopModel};
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -48,4 +48,46 @@ fn same_seed_same_changes_same_trajectory() {
 fn golden_hash_matches_on_every_platform() {
     let hash = scripted_run(42);
     assert_eq!(hash, GOLDEN, "got {hash:#x}");
+}
+
+/// A second scripted run over what the first leaves out: gravity from a tilt, an elastic
+/// floor with a pile coming to rest on it, an open top, the paper's time-stepped friction,
+/// resting contacts switched off and on mid-flight, a piston switched in.
+fn scripted_run_2(seed: u64) -> u64 {
+    let p = SimParams {
+        n: 250,
+        lx: 40.0,
+        ly: 60.0,
+        gravity: Gravity::Tilt(0.08),
+        base: BaseModel::Elastic,
+        top: TopModel::Open,
+        alpha: 0.6,
+        alpha_w: 0.8,
+        friction: 2.0,
+        friction_dt: 1e-3,
+        init_t: Some(1e4),
+        ..SimParams::default()
+    };
+    let mut sim = Simulation::new(p, seed).expect("valid");
+    sim.run_events(80_000);
+    sim.set(ParamKey::Tilt, 0.12).expect("valid");
+    sim.set(ParamKey::Rest, false).expect("valid");
+    sim.run_events(40_000);
+    sim.set(ParamKey::Rest, true).expect("valid");
+    sim.set(ParamKey::Base, BaseModel::Piston).expect("valid");
+    sim.set(ParamKey::Amp, 0.5).expect("valid");
+    sim.set(ParamKey::Freq, 20.0).expect("valid");
+    sim.run_events(40_000);
+    assert!(sim.stall().is_none(), "{:?}", sim.stall());
+    sim.state_hash() ^ sim.time().to_bits().rotate_left(17) ^ sim.resting() as u64
+}
+
+/// The golden hash of `scripted_run_2(7)` (see [`GOLDEN`]).
+const GOLDEN_2: u64 = 0xcdb5_74cb_318a_c786;
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn second_golden_hash_matches_on_every_platform() {
+    let hash = scripted_run_2(7);
+    assert_eq!(hash, GOLDEN_2, "got {hash:#x}");
 }
