@@ -4,33 +4,30 @@
 //! tc = 0) or colliding without end inside a pile.
 //!
 //! # The rules
-//! - **Coming to rest.** After a contact, a disk whose velocity relative to the base is
-//!   below the rest speed in both components (v_rest = max(v_el, ½·g·tc) in a dissipative
-//!   scene, [`crate::effects::CollapseGuard::rest_speed`]) comes to rest if the supports
-//!   it touches (within ε = 2·v_rest²/g, the height such a disk could still hop) hold it
-//!   up: the elastic floor or a pushing piston, side walls, disks already at rest; held
-//!   means that the upward vertical lies in the cone of their normals (a frictionless disk
-//!   is in equilibrium there). It then stays exactly where it is; on a piston it rides
-//!   with it. It loses its last ≤ ½·v_rest² of kinetic energy (less than 10⁻⁷ of v0² in
-//!   the paper's scenes). A disk in a lasting contact (its previous collision less than
-//!   tc ago: it rattles in a cup of neighbours) also comes to rest, held the same way,
-//!   when it is slower than the trap speed v_trap = √(2·g·(1 − √3/2)·σ), the speed it
-//!   would need to climb over a neighbour: it loses ≤ ½·v_trap² = g·(1 − √3/2)·σ, the
-//!   energy it could never have used to leave the cup (an inelastic collapse cut short).
-//!   The thermal wall holds no disk (each contact draws a fresh speed).
+//! docs/core.md ("Resting contacts") states them with their energy bounds; in short:
+//! - **Held.** The supports a disk touches (the elastic floor or a pushing piston, side
+//!   walls, disks at rest) hold it when the upward vertical lies in the cone of their
+//!   normals, or, for a slow disk, when they press on it from both sides (a wedge).
+//! - **Coming to rest.** A held disk leaving a contact slower than the rest speed
+//!   (v_rest = max(v_el, ½·g·tc) in a dissipative scene,
+//!   [`crate::effects::CollapseGuard::rest_speed`]) rests, losing ≤ ½·v_rest². One in a
+//!   lasting contact (previous collision less than ½·tc ago) slower than the trap speed
+//!   v_trap = √(2·g′·(1 − √3/2)·σ) rests too, but only among neighbours (not on the floor
+//!   alone: a slider slides), losing ≤ ½·v_trap². In an elastic scene only a disk at rest
+//!   to round-off rests, and the hop guard is paid for by the motion along the support.
 //! - **Staying at rest.** A disk at rest has no events of its own on a fixed base; riding
 //!   the piston it crosses cell rows and may meet a leaning wall, and its neighbours in
 //!   flight predict their contacts with it ([`crate::effects::RestingPair`]). An impact
-//!   slower than the rest speed, or one its own supports block (a jammed pile is rigid),
-//!   is taken by the support: the resting disk stays, the flying one bounces off it as
-//!   off a wall (the momentum goes to the base).
+//!   slower than the rest speed is taken by the support; so is one the pile cannot give
+//!   way to (a chain of disks at rest that ends at a wall, or a rattle); otherwise the
+//!   disk is knocked off and the two collide as usual (Newton's cradle).
 //! - **Leaving rest.** A faster impact, or a wall it rides into, sets it flying again,
-//!   and with it every disk at rest that it held up (touching it from above), and so on
-//!   up the pile. A piston that decelerates faster than g (it rises through g/ω², only
-//!   when Γ > 1) leaves all of them behind at that moment.
+//!   and with it every disk at rest that it held up, and so on up the pile. A piston
+//!   that decelerates faster than g by [`HOLD_PUSH`]·g (only when Γ > 1) leaves all of
+//!   them behind at that moment.
 //! - **The hop guard.** A slow contact that gravity presses shut but whose supports do
 //!   not hold the disk (a leaning wall alone, the top of another disk) leaves with at
-//!   least the rest speed: a hop of at least tc (or 2·v_el/g), so the disk slides off in
+//!   least the hop speed: a hop of at least tc (or 2·v_el/g), so the disk slides off in
 //!   a bounded number of events, and at most ½·v_rest² of energy goes in per hop.
 //!
 //! # The bound
