@@ -111,6 +111,12 @@ fn holds_up(normals: &[(f64, f64)]) -> bool {
     false
 }
 
+/// Whether velocity `v` (mm/s) is within `rest` (mm/s) of the base's velocity (0, `vp`) in
+/// both components.
+fn slow(v: (f64, f64), vp: f64, rest: f64) -> bool {
+    v.0.abs() <= rest && (v.1 - vp).abs() <= rest
+}
+
 /// Whether supports with these unit normals (pointing to the disk) press on it from both
 /// sides: a disk wedged in a slot of a pile.
 fn wedged(normals: &[(f64, f64)]) -> bool {
@@ -283,8 +289,7 @@ impl Simulation {
             // Nothing dissipates: a disk rests only where it is at rest on its supports to
             // round-off (ELASTIC_REST_SPEED), which costs no energy to speak of.
             let rest = self.effects.guard.rest_speed(self.effects.gravity);
-            let slow = v.0.abs() <= rest && (v.1 - self.base_motion().1).abs() <= rest;
-            if slow && self.held(i, self.rest_touch(0.0), false) {
+            if slow(v, self.base_motion().1, rest) && self.held(i, self.rest_touch(0.0), false) {
                 self.come_to_rest(i, v);
                 return Landing::Rest;
             }
@@ -317,12 +322,13 @@ impl Simulation {
         let trap = if lasting { self.trap_speed() } else { 0.0 };
         let bound = trap.max(rest);
         if v.0.abs() <= bound {
-            let vy = v.1 - self.base_motion().1;
+            let vp = self.base_motion().1;
+            let vy = v.1 - vp;
             let speed = (v.0 * v.0 + vy * vy).sqrt();
-            let slow = v.0.abs() <= rest && vy.abs() <= rest;
-            if slow || (lasting && speed <= trap) {
+            let below_rest = slow(v, vp, rest);
+            if below_rest || (lasting && speed <= trap) {
                 let touch = self.rest_touch(speed);
-                if self.held(i, touch, !slow) {
+                if self.held(i, touch, !below_rest) {
                     self.come_to_rest(i, v);
                     return Landing::Rest;
                 }
@@ -379,20 +385,13 @@ impl Simulation {
         let flight = self.effects.flight();
         let (rest, trap) = (self.effects.guard.rest_speed(g), self.trap_speed());
         let (_, vp) = self.base_motion();
-        // Members: (disk, x, y, touch, slow: below the rest speed).
-        let mut group: Vec<(usize, f64, f64, f64, bool)> = Vec::new();
+        // Members: (disk, x, y, touch).
+        let mut group: Vec<(usize, f64, f64, f64)> = Vec::new();
         let speed = (v.0 * v.0 + (v.1 - vp) * (v.1 - vp)).sqrt();
-        let slow = v.0.abs() <= rest && (v.1 - vp).abs() <= rest;
-        group.push((
-            i,
-            self.disks[i].x,
-            self.disks[i].y,
-            self.rest_touch(speed),
-            slow,
-        ));
+        group.push((i, self.disks[i].x, self.disks[i].y, self.rest_touch(speed)));
         let mut k = 0;
         while k < group.len() && group.len() < MAX_GROUP {
-            let (_, x, y, _, _) = group[k];
+            let (_, x, y, _) = group[k];
             k += 1;
             let probe = crate::disk::Disk::new(x, y, 0.0, 0.0, now);
             let (cols, rows) = self.block_at(&probe);
@@ -409,14 +408,13 @@ impl Simulation {
                         let (ox, oy, vx, vy) = flight.fly(o.x, o.y, o.vx, o.vy, now - o.t);
                         let speed = (vx * vx + (vy - vp) * (vy - vp)).sqrt();
                         let lasting = now - o.last < 0.5 * tc;
-                        let slow = vx.abs() <= rest && (vy - vp).abs() <= rest;
-                        if !(slow || (lasting && speed <= trap)) {
+                        if !(slow((vx, vy), vp, rest) || (lasting && speed <= trap)) {
                             continue;
                         }
                         let touch = self.rest_touch(speed);
                         let (dx, dy) = (ox - x, oy - y);
                         if (dx * dx + dy * dy).sqrt() - SIGMA <= touch {
-                            group.push((ju, ox, oy, touch, slow));
+                            group.push((ju, ox, oy, touch));
                         }
                     }
                 }
@@ -428,13 +426,13 @@ impl Simulation {
         // Peel off the members that nothing left holds.
         loop {
             let mut kept = Vec::with_capacity(group.len());
-            for &(m, x, y, touch, slow) in &group {
+            for &(m, x, y, touch) in &group {
                 let mut probe = self.disks[m];
                 (probe.x, probe.y) = (x, y);
                 let supports = self.supports_at(&probe, None, touch);
                 let mut normals = [(0.0, 0.0); MAX_SUPPORTS + MAX_GROUP];
                 let mut count = supports.normals(&mut normals);
-                for &(o, ox, oy, _, _) in &group {
+                for &(o, ox, oy, _) in &group {
                     let (dx, dy) = (x - ox, y - oy);
                     let dist = (dx * dx + dy * dy).sqrt();
                     if o != m && dist - SIGMA <= touch {
@@ -443,7 +441,7 @@ impl Simulation {
                     }
                 }
                 if !supports.forbids && holds_up(&normals[..count]) {
-                    kept.push((m, x, y, touch, slow));
+                    kept.push((m, x, y, touch));
                 }
             }
             let done = kept.len() == group.len();
@@ -898,8 +896,8 @@ impl Simulation {
         let (_, vp) = self.base_motion();
         let push = self.effects.base().map_or(g, |b| b.push(g, self.now)) * n.1;
         let rest = self.effects.guard.rest_speed(g);
-        let slow = v.0.abs() <= rest && (v.1 - vp).abs() <= rest;
-        let landing = if slow && df.last == self.now && self.effects.guard.dissipative {
+        let landing = if slow(v, vp, rest) && df.last == self.now && self.effects.guard.dissipative
+        {
             // A slow disk that meets the pile again at the instant of its previous
             // collision (pressed between the pile and another disk) joins it.
             self.come_to_rest(f, v);

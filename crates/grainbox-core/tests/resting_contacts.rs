@@ -266,30 +266,41 @@ impl Sampler for Creeping {
     }
 }
 
-/// A clock that creeps (less than 10 µs over 16 events per disk + 10 000) is a stall,
-/// even when the run is cut into chunks as the app cuts it. Before, each `run` started a
-/// new watch, so chunks below the limit never tripped it (7.9 M events in 5 s of wall
-/// time with the clock fixed), and a creeping clock was never one.
-#[test]
-fn a_creeping_clock_stops_a_chunked_run() {
-    let mut sim = Simulation::new(
+/// Runs `sim` in up to 100 chunks of 1000 events, as the app's frames do; how the last
+/// chunk ended.
+fn in_chunks(sim: &mut Simulation, sampler: &mut dyn Sampler) -> RunEnd {
+    let mut end = RunEnd::Events;
+    for _ in 0..100 {
+        end = sim.run(f64::INFINITY, 1000, sampler);
+        if end != RunEnd::Events {
+            break;
+        }
+    }
+    end
+}
+
+/// The 20-disk `experiment` gas the stall tests run.
+fn small_gas() -> Simulation {
+    Simulation::new(
         SimParams {
             n: 20,
             ..SimParams::default()
         },
         1,
     )
-    .expect("valid");
+    .expect("valid")
+}
+
+/// A clock that creeps (less than 10 µs over 16 events per disk + 10 000) is a stall,
+/// even when the run is cut into chunks as the app cuts it. Before, each `run` started a
+/// new watch, so chunks below the limit never tripped it (7.9 M events in 5 s of wall
+/// time with the clock fixed), and a creeping clock was never one.
+#[test]
+fn a_creeping_clock_stops_a_chunked_run() {
+    let mut sim = small_gas();
     sim.advance(0.1);
     let mut sampler = Creeping { next: sim.time() };
-    let mut end = RunEnd::Events;
-    for _ in 0..100 {
-        end = sim.run(f64::INFINITY, 1000, &mut sampler);
-        if end != RunEnd::Events {
-            break;
-        }
-    }
-    assert_eq!(end, RunEnd::Stalled);
+    assert_eq!(in_chunks(&mut sim, &mut sampler), RunEnd::Stalled);
     let stall = sim.stall().expect("a stall");
     assert!(stall.creeping, "{stall}");
     assert!(stall.to_string().contains("crept"), "{stall}");
@@ -299,14 +310,7 @@ fn a_creeping_clock_stops_a_chunked_run() {
 /// A clock that stands still is seen in chunks too.
 #[test]
 fn a_stalled_clock_stops_a_chunked_run() {
-    let mut sim = Simulation::new(
-        SimParams {
-            n: 20,
-            ..SimParams::default()
-        },
-        1,
-    )
-    .expect("valid");
+    let mut sim = small_gas();
     struct Stuck;
     impl Sampler for Stuck {
         fn next_sample_time(&self) -> f64 {
@@ -314,14 +318,7 @@ fn a_stalled_clock_stops_a_chunked_run() {
         }
         fn sample(&mut self, _sim: &Simulation) {}
     }
-    let mut end = RunEnd::Events;
-    for _ in 0..100 {
-        end = sim.run(f64::INFINITY, 1000, &mut Stuck);
-        if end != RunEnd::Events {
-            break;
-        }
-    }
-    assert_eq!(end, RunEnd::Stalled);
+    assert_eq!(in_chunks(&mut sim, &mut Stuck), RunEnd::Stalled);
     assert!(!sim.stall().expect("a stall").creeping);
 }
 
