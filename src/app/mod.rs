@@ -16,15 +16,19 @@ pub mod flow;
 #[cfg(target_arch = "wasm32")]
 pub mod hook;
 pub mod keys;
+pub mod lesson;
+pub mod lesson_bar;
 pub mod maps;
 pub mod measure;
 pub mod panel;
 pub mod plots;
+pub mod present;
 pub mod readouts;
 pub mod reference;
 pub mod session;
 pub mod speed;
 pub mod state;
+pub mod tracers;
 pub mod transform;
 pub mod url;
 pub mod view;
@@ -51,6 +55,8 @@ pub struct GrainboxApp {
     shot: Option<export::PendingShot>,
     follower: url::UrlFollower,
     clock: Instant,
+    /// In presentation mode: whether the full panel is open beside the strip.
+    panel_open: bool,
 }
 
 impl GrainboxApp {
@@ -105,6 +111,7 @@ impl GrainboxApp {
             shot: None,
             follower: url::UrlFollower::default(),
             clock: Instant::now(),
+            panel_open: false,
         }
     }
 
@@ -182,13 +189,31 @@ impl GrainboxApp {
         let clock = self.clock;
         session.frame(&move || clock.elapsed().as_secs_f64());
 
-        egui::Panel::top("readouts").show(ui, |ui| readouts::show(ui, &session));
-        let actions = egui::Panel::left("controls")
-            .resizable(true)
-            .default_size(310.0)
-            .show(ui, |ui| panel::show(ui, &mut session, &mut self.ab_value))
-            .inner;
-        if session.settings.fields.plots {
+        let present = session.settings.present;
+        let mut actions = panel::PanelActions::default();
+        if present {
+            egui::Panel::top("readouts").show(ui, |ui| present::readouts(ui, &session));
+            egui::Panel::left("strip")
+                .exact_size(present::STRIP_W)
+                .resizable(false)
+                .show(ui, |ui| {
+                    present::strip(ui, &mut session, &mut self.panel_open)
+                });
+        } else {
+            egui::Panel::top("readouts").show(ui, |ui| readouts::show(ui, &session));
+        }
+        if !present || self.panel_open {
+            actions = egui::Panel::left("controls")
+                .resizable(true)
+                .default_size(310.0)
+                .show(ui, |ui| panel::show(ui, &mut session, &mut self.ab_value))
+                .inner;
+        }
+        if session.settings.lesson.is_some() {
+            egui::Panel::bottom("lesson")
+                .show(ui, |ui| lesson_bar::show(ui, &mut session, present));
+        }
+        if session.settings.fields.plots && !present {
             egui::Panel::bottom("plots")
                 .resizable(true)
                 .default_size(200.0)

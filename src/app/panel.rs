@@ -7,7 +7,7 @@ use egui::{Color32, ComboBox, RichText, Slider, SliderClamping, Ui};
 use super::accuracy::{Convergence, Estimate, Preset, TARGET_RANGE, estimate};
 use super::measure::DT_RANGE;
 use super::session::Session;
-use super::state::Layout;
+use super::state::{DEFAULT_TRACERS, Layout, MAX_TRACERS};
 use grainbox_core::params::{ParamKind, ParamSlider};
 use grainbox_core::{BaseModel, Gravity, ParamKey, ParamValue, scenes};
 
@@ -27,6 +27,7 @@ pub const ERROR_COLOUR: Color32 = Color32::from_rgb(255, 110, 100);
 pub fn show(ui: &mut Ui, session: &mut Session, ab_value: &mut String) -> PanelActions {
     let mut actions = PanelActions::default();
     egui::ScrollArea::vertical().show(ui, |ui| {
+        lesson(ui, session);
         scene(ui, session);
         ui.separator();
         run(ui, session);
@@ -53,6 +54,36 @@ pub fn show(ui: &mut Ui, session: &mut Session, ab_value: &mut String) -> PanelA
     actions
 }
 
+/// Starts or ends the lesson, and presentation mode.
+fn lesson(ui: &mut Ui, session: &mut Session) {
+    ui.horizontal_wrapped(|ui| {
+        if session.settings.lesson.is_some() {
+            if ui
+                .button("End the lesson")
+                .on_hover_text("the simulation goes on as it is")
+                .clicked()
+            {
+                session.settings.lesson = None;
+            }
+        } else if ui
+            .button(format!("Lesson: {}", super::lesson::TITLE))
+            .on_hover_text(format!(
+                "{} steps through the paper's argument, each with what to look at; \
+                 → and ← (or Page Down and Page Up) step through it",
+                super::lesson::STEPS.len()
+            ))
+            .clicked()
+        {
+            session.lesson_step(0);
+        }
+        let s = &mut session.settings;
+        ui.toggle_value(&mut s.present, "Present").on_hover_text(
+            "p: presentation mode, for a projector: large readouts, the panel folded",
+        );
+    });
+    ui.separator();
+}
+
 fn scene(ui: &mut Ui, session: &mut Session) {
     let heading = ui.heading("Scene");
     let all = scenes::all();
@@ -67,7 +98,8 @@ fn scene(ui: &mut Ui, session: &mut Session) {
             }
         })
         .response
-        .labelled_by(heading.id);
+        .labelled_by(heading.id)
+        .on_hover_text(super::keys::scene_keys());
     if chosen != session.settings.scene {
         session.select_scene(&chosen);
     }
@@ -185,7 +217,11 @@ fn slider(ui: &mut Ui, session: &mut Session, key: ParamKey) -> bool {
     if count {
         s = s.integer();
     }
-    if ui.add(s).changed() {
+    let mut r = ui.add(s);
+    if let Some(hint) = super::keys::hint(key) {
+        r = r.on_hover_text(hint);
+    }
+    if r.changed() {
         let value = if count {
             ParamValue::Count(v.round().max(0.0) as usize)
         } else {
@@ -273,6 +309,19 @@ fn view(ui: &mut Ui, session: &mut Session, ab_value: &mut String) {
         ui.checkbox(&mut s.overlays.density, "density ν");
         ui.checkbox(&mut s.overlays.temperature, "temperature T");
     });
+    let mut on = s.tracers > 0;
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut on, "tracers").on_hover_text(
+            "follow a few disks, each in its own colour, with a trail of its last 3 s: \
+             watch one sink along a wall and rise in the middle",
+        );
+        if on {
+            ui.add(Slider::new(&mut s.tracers, 1..=MAX_TRACERS).text("followed"));
+        }
+    });
+    if on != (s.tracers > 0) {
+        s.tracers = if on { DEFAULT_TRACERS } else { 0 };
+    }
     ui.horizontal(|ui| {
         ui.checkbox(&mut s.colour_by_speed, "colour disks by speed");
         ui.checkbox(&mut s.whole_box, "whole box").on_hover_text(

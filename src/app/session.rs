@@ -91,6 +91,8 @@ pub struct Session {
     pub notices: Vec<String>,
     /// The last refused control change, shown next to the controls.
     pub error: Option<ParamError>,
+    /// The parameter changed last (slider, key, hook), for presentation mode's readouts.
+    pub last_change: Option<ParamKey>,
     /// Measured rates.
     pub rates: Rates,
     /// Hide what depends on the wall clock (events/s, sim s / wall s, fps, frame time):
@@ -154,6 +156,7 @@ impl Session {
             b: None,
             notices,
             error: None,
+            last_change: None,
             rates: Rates::default(),
             hide_wall_clock: false,
             graphics: None,
@@ -166,7 +169,16 @@ impl Session {
             last_step: 0.0,
         };
         s.sync_b();
+        s.sync_tracers();
         s
+    }
+
+    /// Makes every simulation follow as many tracers as the settings ask for.
+    pub fn sync_tracers(&mut self) {
+        let count = self.settings.tracers.min(super::state::MAX_TRACERS);
+        for w in std::iter::once(&mut self.a).chain(self.b.as_mut()) {
+            w.set_tracers(count);
+        }
     }
 
     /// Changes one parameter of the running simulation, as a slider does (no restart);
@@ -185,6 +197,7 @@ impl Session {
             Ok(()) => {
                 self.settings.params = next;
                 self.error = None;
+                self.last_change = Some(key);
                 self.sync_b();
                 Ok(())
             }
@@ -207,16 +220,40 @@ impl Session {
         }
         self.b = None;
         self.sync_b();
+        self.sync_tracers();
         self.error = None;
         self.last_frame = None;
         self.window = RateWindow::default();
     }
 
-    /// Switches to the scene called `name` (its parameters, from t = 0).
+    /// Shows step `k` of the lesson (its scene with its changes and layers, from t = 0);
+    /// past the last step the lesson ends, and the view stays as it is.
+    pub fn lesson_step(&mut self, k: usize) {
+        let Some(step) = super::lesson::STEPS.get(k) else {
+            self.settings.lesson = None;
+            return;
+        };
+        match step.params() {
+            Ok(p) => {
+                self.settings.scene = step.scene.to_owned();
+                self.settings.params = p;
+                self.settings.overlays = step.overlays;
+                self.settings.layout = super::state::Layout::Single;
+                self.settings.lesson = Some(k);
+                self.last_change = None;
+                self.restart();
+            }
+            Err(e) => self.notices.push(format!("lesson step {}: {e}", k + 1)),
+        }
+    }
+
+    /// Switches to the scene called `name` (its parameters, from t = 0); a lesson ends.
     pub fn select_scene(&mut self, name: &str) {
         if let Some(p) = scene_params(name) {
             self.settings.scene = name.to_owned();
             self.settings.params = p;
+            self.settings.lesson = None;
+            self.last_change = None;
             self.restart();
         } else {
             self.notices.push(format!("no scene called '{name}'"));
@@ -332,6 +369,7 @@ impl Session {
 
     /// Advances one step ([`STEP_SECONDS`] × the speed factor) regardless of the budget.
     pub fn step_once(&mut self) {
+        self.sync_tracers();
         let dt = STEP_SECONDS * self.settings.speed.factor.max(0.01);
         for w in std::iter::once(&mut self.a).chain(self.b.as_mut()) {
             let t = w.sim.time() + dt;
@@ -343,6 +381,7 @@ impl Session {
     /// One frame: steps the simulations within the budget when running, updates the
     /// rates and (every so often) the measurements. `clock` gives wall time in s.
     pub fn frame(&mut self, clock: &dyn Fn() -> f64) -> FrameReport {
+        self.sync_tracers();
         let now = clock();
         let raw_gap = self.last_frame.map(|t| (now - t).max(0.0));
         let gap = raw_gap.map_or(0.0, |g| g.min(MAX_FRAME_GAP));
@@ -484,6 +523,7 @@ impl Session {
     /// simulated seconds each (deterministic: for headless renderings and tests), or
     /// until it stalls: then the error names the simulation and what stalled it.
     pub fn run_until_picture(&mut self, max: f64) -> Result<(), String> {
+        self.sync_tracers();
         let f = self.settings.fields;
         for w in std::iter::once(&mut self.a).chain(self.b.as_mut()) {
             w.run_until_picture(&f, PICTURE_CHECK, max);

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 pub use super::accuracy::AccuracySettings;
 use grainbox_core::{ParamKey, ParamValue, Setting, SimParams, scenes};
+pub use grainbox_measure::tracers::{DEFAULT_TRACERS, MAX_TRACERS};
 
 /// The scene a fresh app starts with.
 pub const DEFAULT_SCENE: &str = "experiment";
@@ -236,6 +237,15 @@ pub struct Settings {
     /// Show the whole box (else the view is cut just above the gas:
     /// [`grainbox_measure::display`]).
     pub whole_box: bool,
+    /// Disks followed with their trails, 0 to [`MAX_TRACERS`] (0: off; default:
+    /// [`DEFAULT_TRACERS`]).
+    pub tracers: usize,
+    /// The step of the lesson being shown (index into [`super::lesson::STEPS`]; `None`:
+    /// no lesson).
+    pub lesson: Option<usize>,
+    /// Presentation mode: the panel folds into a strip, the view and a few large
+    /// readouts fill the screen.
+    pub present: bool,
 }
 
 impl Default for Settings {
@@ -253,6 +263,9 @@ impl Default for Settings {
             accuracy: AccuracySettings::default(),
             colour_by_speed: false,
             whole_box: false,
+            tracers: DEFAULT_TRACERS,
+            lesson: None,
+            present: false,
         }
     }
 }

@@ -9,12 +9,15 @@
 //! sampling interval, s), `preset` (`quick`, `classroom`, `measurement`: sets `cell`,
 //! `window`, `fields_dt` and `target` at once; those keys, if also given, win whatever
 //! their order), `stderr` (`1`: the maps show standard errors), `target` (target
-//! error, %) and `box` (`gas`: the view is cut above the gas, the default; `whole`: the
-//! whole box). A bad value is ignored with a message; nothing else is affected.
+//! error, %), `box` (`gas`: the view is cut above the gas, the default; `whole`: the
+//! whole box), `tracers` (disks followed with their trails, 0 to 50; 0: off), `lesson`
+//! (a step of the lesson, 1 to 6, or `off`: like `scene`, it sets the parameters and
+//! layers that the other keys then change) and `present` (`1`: presentation mode). A bad
+//! value is ignored with a message; nothing else is affected.
 
 use super::accuracy::{Preset, TARGET_RANGE};
 use super::measure::DT_RANGE;
-use super::state::{DEFAULT_SCENE, Layout, Overlays, Settings, scene_params};
+use super::state::{DEFAULT_SCENE, Layout, MAX_TRACERS, Overlays, Settings, scene_params};
 use grainbox_core::params::{PARAM_KEYS, ParamKind};
 use grainbox_core::{ParamKey, ParamValue, Setting, SimParams, placement, scenes};
 
@@ -117,6 +120,20 @@ pub fn settings_from_query(query: &str, saved: &Settings) -> UrlOutcome {
         }
     }
 
+    // A lesson step is a scene too (the other keys change it).
+    if let Some((_, v)) = pairs.iter().rev().find(|(k, _)| k == "lesson") {
+        match lesson_step(v.trim()) {
+            Ok(None) => {}
+            Ok(Some((k, step, p))) => {
+                s.scene = step.scene.to_owned();
+                s.params = p;
+                s.overlays = step.overlays;
+                s.lesson = Some(k);
+            }
+            Err(why) => ignore("lesson", v, &why),
+        }
+    }
+
     // Then the preset: explicit field keys override it, wherever they are.
     if let Some((_, name)) = pairs.iter().rev().find(|(k, _)| k == "preset") {
         match Preset::from_name(name.trim()) {
@@ -186,7 +203,14 @@ pub fn settings_from_query(query: &str, saved: &Settings) -> UrlOutcome {
 fn apply_view_key(s: &mut Settings, key: &str, value: &str) -> Result<(), String> {
     let v = value.trim();
     match key {
-        "scene" | "preset" => {}
+        "scene" | "preset" | "lesson" => {}
+        "present" => {
+            s.present = match v {
+                "1" | "true" | "yes" | "" => true,
+                "0" | "false" | "no" => false,
+                _ => return Err("use 1 or 0".into()),
+            }
+        }
         "seed" => {
             s.seed = v
                 .parse()
@@ -264,6 +288,15 @@ fn apply_view_key(s: &mut Settings, key: &str, value: &str) -> Result<(), String
                 _ => return Err("use gas or whole".into()),
             }
         }
+        "tracers" => {
+            let n: usize = v
+                .parse()
+                .map_err(|_| format!("'{v}' is not a whole number ≥ 0"))?;
+            if n > MAX_TRACERS {
+                return Err(format!("must be 0 to {MAX_TRACERS}"));
+            }
+            s.tracers = n;
+        }
         "target" => {
             let pct: f64 = v.parse().map_err(|_| format!("'{v}' is not a number"))?;
             let (lo, hi) = (100.0 * TARGET_RANGE.0, 100.0 * TARGET_RANGE.1);
@@ -275,12 +308,32 @@ fn apply_view_key(s: &mut Settings, key: &str, value: &str) -> Result<(), String
         _ => {
             return Err(format!(
                 "unknown key (known: scene, seed, {}, overlays, layout, speed, paused, ab, \
-                 cell, window, fields_dt, preset, stderr, target, box)",
+                 cell, window, fields_dt, preset, stderr, target, box, tracers, lesson, \
+                 present)",
                 PARAM_KEYS.join(", ")
             ));
         }
     }
     Ok(())
+}
+
+/// The lesson step `text` names (1 to the number of steps; `off` or `0`: none), with its
+/// index and parameters.
+fn lesson_step(
+    text: &str,
+) -> Result<Option<(usize, &'static super::lesson::Step, SimParams)>, String> {
+    let steps = &super::lesson::STEPS;
+    if matches!(text, "off" | "0" | "") {
+        return Ok(None);
+    }
+    let k: usize = text
+        .parse()
+        .ok()
+        .filter(|k| (1..=steps.len()).contains(k))
+        .ok_or_else(|| format!("use a step from 1 to {}, or off", steps.len()))?;
+    let step = &steps[k - 1];
+    let p = step.params()?;
+    Ok(Some((k - 1, step, p)))
 }
 
 /// The preset names, for messages ("quick, classroom, measurement").
@@ -358,6 +411,15 @@ pub fn query_from_settings(s: &Settings) -> String {
     }
     if s.accuracy.stderr {
         parts.push("stderr=1".to_owned());
+    }
+    if s.tracers != d.tracers {
+        parts.push(format!("tracers={}", s.tracers));
+    }
+    if let Some(k) = s.lesson {
+        parts.push(format!("lesson={}", k + 1));
+    }
+    if s.present {
+        parts.push("present=1".to_owned());
     }
     parts.join("&")
 }
@@ -564,6 +626,7 @@ mod tests {
         s.accuracy.target = 0.03;
         s.accuracy.stderr = true;
         s.whole_box = true;
+        s.tracers = 17;
         let q = query_from_settings(&s);
         assert!(q.starts_with("scene=inclined-walls&seed=42"), "{q}");
         assert!(q.contains("box=whole"), "{q}");
@@ -657,6 +720,58 @@ mod tests {
             assert!(all.contains(needle), "no message about {needle}: {all}");
         }
         assert_eq!(out.messages.len(), 4, "{all}");
+    }
+
+    #[test]
+    fn tracer_counts_are_read_and_bad_ones_ignored() {
+        assert_eq!(from("tracers=0").settings.tracers, 0);
+        let out = from("tracers=50");
+        assert!(out.messages.is_empty(), "{:?}", out.messages);
+        assert_eq!(out.settings.tracers, 50);
+        assert_eq!(
+            query_from_settings(&out.settings),
+            "scene=experiment&seed=1&tracers=50"
+        );
+        for bad in ["51", "-1", "many", "2.5"] {
+            let out = from(&format!("tracers={bad}&alpha_w=0.5"));
+            assert_eq!(out.settings.tracers, Settings::default().tracers, "{bad}");
+            assert_eq!(out.settings.params.alpha_w, 0.5, "the rest applies");
+            assert_eq!(out.messages.len(), 1, "{:?}", out.messages);
+            assert!(
+                out.messages[0].contains(&format!("tracers={bad}")),
+                "{:?}",
+                out.messages
+            );
+        }
+    }
+
+    #[test]
+    fn a_lesson_step_sets_its_scene_and_layers_and_round_trips() {
+        let out = from("lesson=3&present=1");
+        assert!(out.messages.is_empty(), "{:?}", out.messages);
+        let s = &out.settings;
+        assert_eq!(s.lesson, Some(2));
+        assert!(s.present);
+        assert_eq!(s.scene, super::super::lesson::STEPS[2].scene);
+        assert!(s.overlays.temperature);
+        assert_eq!(from(&query_from_settings(s)).settings, *s);
+        // Step 4 changes its scene (the tilt); another key given besides wins.
+        let out = from("lesson=4&alpha_w=0.5");
+        let p = out.settings.params;
+        assert_eq!((p.alpha, p.alpha_w), (1.0, 0.5));
+        assert_eq!(p.gravity, Gravity::Tilt(0.14));
+        let back = query_from_settings(&out.settings);
+        assert_eq!(from(&back).settings, out.settings, "{back}");
+        for bad in ["7", "zero", "-1"] {
+            let out = from(&format!("lesson={bad}&present=maybe&seed=3"));
+            assert_eq!(out.settings.lesson, None, "{bad}");
+            assert!(!out.settings.present);
+            assert_eq!(out.settings.seed, 3, "the rest applies");
+            let all = out.messages.join("\n");
+            assert!(all.contains(&format!("lesson={bad}")), "{all}");
+            assert!(all.contains("present=maybe"), "{all}");
+            assert_eq!(out.messages.len(), 2, "{all}");
+        }
     }
 
     #[test]

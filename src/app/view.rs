@@ -12,6 +12,7 @@ use super::maps::{MapKind, MapTexture, colour_bar, draw_map};
 use super::measure::Phase;
 use super::session::Session;
 use super::state::{Layout, Overlays};
+use super::tracers::draw_tracers;
 use super::transform::{BoxTransform, extent_to};
 use super::world::World;
 use grainbox_measure::display::{GAS_FRACTION, cut_label, gas_height, height_of_points, view_top};
@@ -195,6 +196,11 @@ pub fn show(ui: &mut Ui, session: &Session, cache: &mut ViewCache) {
                 stderr: s.accuracy.stderr,
                 bars_w: extra,
                 top,
+                text: if s.present {
+                    super::present::SCALE
+                } else {
+                    1.0
+                },
             };
             draw_pane(ui, &job, cache);
             k += 1;
@@ -235,6 +241,8 @@ struct PaneJob<'a> {
     bars_w: f32,
     /// The height the view is cut at, mm (None: the whole box).
     top: Option<f64>,
+    /// How much larger than usual the pane's text is (presentation mode).
+    text: f32,
 }
 
 fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
@@ -248,6 +256,7 @@ fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
         stderr,
         bars_w,
         top,
+        text,
     } = *job;
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 4.0, Color32::from_gray(14));
@@ -255,7 +264,7 @@ fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
         rect.left_top() + vec2(6.0, 2.0),
         Align2::LEFT_TOP,
         title,
-        FontId::proportional(13.0),
+        FontId::proportional(13.0 * text),
         Color32::from_gray(210),
     );
     let maps: Vec<MapKind> = [
@@ -266,7 +275,7 @@ fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
     .filter_map(|(on, k)| on.then_some(k.with_error(stderr)))
     .collect();
     let box_rect = Rect::from_min_max(
-        rect.min + vec2(4.0, TITLE_H),
+        rect.min + vec2(4.0, TITLE_H * text),
         rect.max - vec2(4.0 + bars_w, 4.0),
     );
     let sim = &world.sim;
@@ -312,6 +321,7 @@ fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
     draw_box(&inside, sim, &t);
     if pane.layers.disks {
         inside.add(disk_mesh(sim, &t, by_speed));
+        draw_tracers(&inside, world, &t);
     }
     if pane.layers.cells
         && let Some(snap) = snap
@@ -331,7 +341,7 @@ fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
     }
     let phase = phase_note(world);
     if !phase.is_empty() {
-        note(&painter, shown, &phase);
+        note(&painter, shown, &phase, text);
     }
 }
 
@@ -383,11 +393,11 @@ pub fn phase_note(world: &World) -> String {
 }
 
 /// `text` in the middle of `rect`, wrapped to its width, on a dark plate.
-fn note(painter: &Painter, rect: Rect, text: &str) {
+fn note(painter: &Painter, rect: Rect, text: &str, scale: f32) {
     let colour = Color32::from_gray(225);
     let galley = painter.layout(
         text.to_owned(),
-        FontId::proportional(12.0),
+        FontId::proportional(12.0 * scale),
         colour,
         (rect.width() - 8.0).max(60.0),
     );

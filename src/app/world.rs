@@ -5,6 +5,8 @@ use super::budget::Chunked;
 use super::measure::{Measure, Phase};
 use super::state::FieldSettings;
 use grainbox_core::{ParamError, RunEnd, SimParams, Simulation};
+use grainbox_measure::Pair;
+use grainbox_measure::tracers::Tracers;
 
 /// One simulation and what is measured on it.
 pub struct World {
@@ -17,6 +19,8 @@ pub struct World {
     pub target: Option<f64>,
     /// The wall clock of the way to a picture since the last start or change.
     pub clock: PictureClock,
+    /// The disks followed with their trails (none until the session asks for some).
+    pub tracers: Tracers,
 }
 
 /// Wall-clock bookkeeping of one simulation's way to a picture: when the current start
@@ -55,11 +59,13 @@ impl World {
     pub fn new(params: SimParams, seed: u64, fields: &FieldSettings) -> Result<Self, ParamError> {
         let sim = Simulation::new(params, seed)?;
         let measure = Measure::new(&sim, fields);
+        let tracers = Tracers::with_count(&sim, 0);
         Ok(Self {
             sim,
             measure,
             target: None,
             clock: PictureClock::default(),
+            tracers,
         })
     }
 
@@ -72,11 +78,13 @@ impl World {
         let mut sim = other.sim.clone();
         sim.set_params(params)?;
         let measure = Measure::new(&sim, fields);
+        let tracers = Tracers::with_count(&sim, other.tracers.count());
         Ok(Self {
             sim,
             measure,
             target: None,
             clock: PictureClock::default(),
+            tracers,
         })
     }
 
@@ -149,7 +157,28 @@ impl World {
     /// Runs to global time `t` (however many events that takes), unless the simulation
     /// stalls first ([`RunEnd::Stalled`]).
     pub fn advance_to(&mut self, t: f64) -> RunEnd {
-        self.sim.run(t, u64::MAX, self.measure.sampler_mut())
+        self.run(t, u64::MAX)
+    }
+
+    /// Runs to global time `t_end` or for `max_events` events, feeding the field sampler
+    /// and, when there are any, the tracers (without tracers the fields' sampler alone:
+    /// tracers that are off cost nothing).
+    pub fn run(&mut self, t_end: f64, max_events: u64) -> RunEnd {
+        if self.tracers.count() == 0 {
+            return self.sim.run(t_end, max_events, self.measure.sampler_mut());
+        }
+        let mut both = Pair {
+            a: self.measure.sampler_mut(),
+            b: &mut self.tracers,
+        };
+        self.sim.run(t_end, max_events, &mut both)
+    }
+
+    /// Follows `count` disks from now on (0: none).
+    pub fn set_tracers(&mut self, count: usize) {
+        if count != self.tracers.count() {
+            self.tracers.set_count(&self.sim, count);
+        }
     }
 
     /// Mean packing fraction: N·π(σ/2)² over the box's area.
@@ -172,7 +201,7 @@ impl Chunked for World {
     /// refuses to run it until a parameter change: it stays paused), is done too.
     fn run_chunk(&mut self, t_end: f64, max_events: u64) -> (u64, bool) {
         let before = self.sim.counters().total();
-        let end = self.sim.run(t_end, max_events, self.measure.sampler_mut());
+        let end = self.run(t_end, max_events);
         let events = self.sim.counters().total().saturating_sub(before);
         (events, end != RunEnd::Events)
     }

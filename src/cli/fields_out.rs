@@ -3,33 +3,8 @@
 
 use serde_json::{Value, json};
 
-use grainbox_core::{Sampler, Simulation};
 use grainbox_measure::analysis::Convection;
 use grainbox_measure::fields::Fields;
-
-/// Two samplers as one: each is called at its own times.
-pub struct Pair<'a> {
-    /// First sampler.
-    pub a: &'a mut dyn Sampler,
-    /// Second sampler.
-    pub b: &'a mut dyn Sampler,
-}
-
-impl Sampler for Pair<'_> {
-    fn next_sample_time(&self) -> f64 {
-        self.a.next_sample_time().min(self.b.next_sample_time())
-    }
-
-    fn sample(&mut self, sim: &Simulation) {
-        let t = sim.time();
-        if self.a.next_sample_time() <= t {
-            self.a.sample(sim);
-        }
-        if self.b.next_sample_time() <= t {
-            self.b.sample(sim);
-        }
-    }
-}
 
 /// Finite numbers as JSON numbers, NaN and ±∞ as null.
 fn num(v: f64) -> Value {

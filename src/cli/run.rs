@@ -10,12 +10,13 @@ use serde_json::json;
 
 use super::CliError;
 use super::args::{self, FieldFlags, Setting, apply};
-use super::fields_out::{Pair, convection_json, fields_json};
+use super::fields_out::{convection_json, fields_json};
 use super::maps_png::write_pngs;
 use super::samplers::RunSampler;
 use super::windows::WindowSampler;
 use grainbox_core::effects::LocalKind;
 use grainbox_core::{NoSampler, Scene, Simulation};
+use grainbox_measure::Pair;
 use grainbox_measure::analysis::convection;
 use grainbox_measure::fields::FieldSampler;
 

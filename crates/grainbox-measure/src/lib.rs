@@ -2,8 +2,8 @@
 //! hydrodynamic fields with their standard errors ([`fields`]), the moment a gas has
 //! relaxed and averaging may start ([`relaxation`]), the convection analysis of the
 //! fields ([`analysis`]), how good a velocity picture is ([`picture`]), what part of the
-//! maps is worth showing ([`display`]) and the comparison of two sets of maps
-//! ([`compare`]).
+//! maps is worth showing ([`display`]), the comparison of two sets of maps
+//! ([`compare`]) and the recent paths of a few disks ([`tracers`]).
 //!
 //! These only consume a [`grainbox_core::Simulation`] (through its [`grainbox_core::Sampler`]
 //! hook and its read access); nothing here changes a trajectory.
@@ -16,5 +16,9 @@ pub mod bias;
 pub mod compare;
 pub mod display;
 pub mod fields;
+mod pair;
 pub mod picture;
 pub mod relaxation;
+pub mod tracers;
+
+pub use pair::Pair;

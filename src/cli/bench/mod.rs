@@ -1,5 +1,5 @@
 //! `grainbox bench SUITE`: one module per sub-command (`core`, `effects`, `accuracy`,
-//! `picture`, `frame`, `presets`), the two parts of `core` that are benchmarks of their
+//! `picture`, `frame`, `presets`, `tracers`), the two parts of `core` that are benchmarks of their
 //! own (`friction_split`, `queue`), and the statistics they all report ([`stats`]).
 //!
 //! # Adding a benchmark
@@ -18,6 +18,7 @@ mod picture;
 mod presets;
 mod queue;
 mod stats;
+mod tracers;
 
 use clap::{Args, Subcommand};
 
@@ -42,6 +43,8 @@ pub enum Suite {
     Frame(frame::FrameArgs),
     /// What each accuracy preset of the app costs in wall time, and the error it reaches.
     Presets(presets::PresetArgs),
+    /// What following tracers costs the core: the same run with and without them.
+    Tracers(tracers::TracersArgs),
 }
 
 /// Flags of `grainbox bench`.
@@ -61,5 +64,6 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
         Suite::Picture(a) => picture::bench_picture(a),
         Suite::Frame(a) => frame::bench_frame(a),
         Suite::Presets(a) => presets::bench_presets(a),
+        Suite::Tracers(a) => tracers::bench_tracers(a),
     }
 }
