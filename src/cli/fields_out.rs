@@ -113,3 +113,83 @@ pub fn convection_json(f: &Fields, c: &Convection) -> Value {
         "span": f.span,
     })
 }
+
+/// The maps of a `fields.json` read back (the inverse of [`fields_json`] for what the
+/// file holds: ν, u, T, the samples, the errors, validity and the cells' areas; the
+/// number of disks per cell is rebuilt from ν and the area, and the batches, which the
+/// file does not hold, are left empty). `Err` names what is missing or malformed.
+pub fn fields_from_json(v: &Value) -> Result<Fields, String> {
+    let size = |k: &str| {
+        v[k].as_u64()
+            .map(|n| n as usize)
+            .ok_or_else(|| format!("no `{k}`"))
+    };
+    let number = |k: &str| v[k].as_f64().ok_or_else(|| format!("no `{k}`"));
+    let (nx, ny) = (size("nx")?, size("ny")?);
+    let list = |k: &str| -> Result<Vec<f64>, String> {
+        v[k].as_array()
+            .ok_or_else(|| format!("no `{k}`"))?
+            .iter()
+            .map(|x| x.as_f64().ok_or_else(|| format!("`{k}`: not a number")))
+            .collect()
+    };
+    let grid = |k: &str| -> Result<Vec<f64>, String> {
+        let rows = v[k].as_array().ok_or_else(|| format!("no `{k}`"))?;
+        if rows.len() != ny {
+            return Err(format!("`{k}`: {} rows, not ny = {ny}", rows.len()));
+        }
+        let mut out = Vec::with_capacity(nx * ny);
+        for row in rows {
+            let row = row
+                .as_array()
+                .ok_or_else(|| format!("`{k}`: a row is not a list"))?;
+            if row.len() != nx {
+                return Err(format!(
+                    "`{k}`: a row of {} cells, not nx = {nx}",
+                    row.len()
+                ));
+            }
+            out.extend(row.iter().map(|x| x.as_f64().unwrap_or(f64::NAN)));
+        }
+        Ok(out)
+    };
+    let cell = number("cell")?;
+    let x = list("x")?;
+    let nu = grid("nu")?;
+    let area = grid("area")?;
+    let number_per_cell = nu
+        .iter()
+        .zip(&area)
+        .map(|(&n, &a)| {
+            if n.is_finite() {
+                n * a / std::f64::consts::FRAC_PI_4
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    Ok(Fields {
+        nx,
+        ny,
+        cell,
+        x0: x.first().map_or(0.0, |x0| x0 - 0.5 * cell),
+        x,
+        y: list("y")?,
+        nu,
+        ux: grid("ux")?,
+        uy: grid("uy")?,
+        temperature: grid("T")?,
+        samples: grid("samples")?,
+        stderr_t: grid("stderr_T")?,
+        stderr_u: grid("stderr_u")?,
+        stderr_nu: grid("stderr_nu")?,
+        valid: grid("valid")?.iter().map(|&c| c > 0.5).collect(),
+        open_area: grid("open_area")?,
+        area,
+        number: number_per_cell,
+        span: number("span")?,
+        v0_sq: number("v0_sq")?,
+        dt: number("dt")?,
+        ..Fields::default()
+    })
+}

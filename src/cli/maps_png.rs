@@ -208,8 +208,8 @@ fn cells(
     f: &Fields,
     geom: &BoxGeometry,
     kind: MapKind,
+    range: (f64, f64),
 ) -> Result<(), CliError> {
-    let range = kind.range(f);
     for iy in 0..f.ny {
         let (y0, y1) = (iy as f64 * f.cell, ((iy + 1) as f64 * f.cell).min(fr.top));
         if !fr.shows(y0) {
@@ -236,8 +236,13 @@ fn cells(
 
 /// The colour bar of `kind` right of the map: its quantity, ticks in its unit, and what
 /// the mapping is.
-fn colour_bar(root: &Root<'_, '_>, fr: &Frame, f: &Fields, kind: MapKind) -> Result<(), CliError> {
-    let (lo, hi) = kind.range(f);
+fn colour_bar(
+    root: &Root<'_, '_>,
+    fr: &Frame,
+    kind: MapKind,
+    (lo, hi): (f64, f64),
+    mapping: &str,
+) -> Result<(), CliError> {
     let x = (LEFT + fr.w + 16) as i32;
     let bar_h = fr.h.min(320) as i32;
     let top = TOP as i32;
@@ -272,7 +277,7 @@ fn colour_bar(root: &Root<'_, '_>, fr: &Frame, f: &Fields, kind: MapKind) -> Res
         )
         .map_err(drawing)?;
     }
-    for (k, line) in kind.mapping().lines().enumerate() {
+    for (k, line) in mapping.lines().enumerate() {
         root.draw_text(
             line,
             &text(11, MUTED),
@@ -301,18 +306,57 @@ fn value_map(
     kind: MapKind,
     heading: &str,
 ) -> Result<(), CliError> {
+    value_map_in(
+        path,
+        f,
+        geom,
+        kind,
+        heading,
+        (kind.range(f), kind.mapping()),
+    )
+}
+
+/// One map of a value on a given colour scale: `(lo, hi)` and the words under the bar.
+fn value_map_in(
+    path: &Path,
+    f: &Fields,
+    geom: &BoxGeometry,
+    kind: MapKind,
+    heading: &str,
+    (range, mapping): ((f64, f64), &str),
+) -> Result<(), CliError> {
     let fr = Frame::new(f, geom);
     png(path, fr.size(), |root| {
         title(root, &fr, f, heading)?;
-        cells(root, &fr, f, geom, kind)?;
+        cells(root, &fr, f, geom, kind, range)?;
         walls(root, &fr, geom)?;
         axes(
             root,
             &fr,
             "grey: no data (too few samples, or outside the walls)",
         )?;
-        colour_bar(root, &fr, f, kind)
+        colour_bar(root, &fr, kind, range, mapping)
     })
+}
+
+/// A density or temperature map on the paper's own scale (its Fig. 2): linear from `lo`
+/// to `hi` (ν for density; T/v0² for temperature, black at 0 in the paper).
+pub fn paper_map(
+    path: &Path,
+    f: &Fields,
+    geom: &BoxGeometry,
+    kind: MapKind,
+    heading: &str,
+    range: (f64, f64),
+) -> Result<(), CliError> {
+    value_map_in(
+        path,
+        f,
+        geom,
+        kind,
+        heading,
+        (range, "linear, the paper's\nscale; grey: noisier"),
+    )
 }
 
 /// velocity.png: the arrows of the mean velocity, the ψ contours where there is

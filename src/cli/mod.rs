@@ -1,4 +1,5 @@
-//! The native command line: `grainbox run`, `scenes`, `bench`, `sweep`, `snapshot`.
+//! The native command line: `grainbox run`, `scenes`, `bench`, `sweep`, `figure`,
+//! `snapshot`.
 //!
 //! Errors in flags and values print a message that names the flag or key and exit with
 //! code 2.
@@ -7,6 +8,7 @@ mod args;
 mod bench;
 mod canvas;
 mod fields_out;
+mod figure;
 mod maps_png;
 mod plot;
 mod run;
@@ -42,6 +44,9 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Runs every member of a sweep scene (e.g. `v0-scan`) in parallel; writes sweep.csv.
     Sweep(sweep::SweepArgs),
+    /// Makes a figure of the paper (fig2, fig3, fig4): its runs, the picture, its numbers
+    /// and claims.csv (does each claim hold, at grainbox's error?).
+    Figure(figure::FigureArgs),
     /// Renders the app or one of its views headless to a PNG (wgpu; software GPU works).
     Snapshot(snapshot::SnapshotArgs),
 }
@@ -65,6 +70,7 @@ pub fn main() -> ExitCode {
         Command::Bench(args) => bench::bench(&args),
         Command::Sweep(args) => sweep::sweep(&args),
         Command::Snapshot(args) => snapshot::snapshot(&args),
+        Command::Figure(args) => figure::figure(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

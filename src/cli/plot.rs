@@ -45,13 +45,11 @@ pub fn drawing<E: std::fmt::Debug>(e: E) -> CliError {
     CliError::Io(format!("cannot draw: {e:?}"))
 }
 
-/// Draws a `w` × `h` picture with `draw` (on a cleared background) and writes it to
-/// `path` as PNG.
-pub fn png(
-    path: &Path,
+/// Draws a `w` × `h` picture with `draw` (on a cleared background).
+pub fn render(
     (w, h): (u32, u32),
     draw: impl FnOnce(&DrawingArea<Canvas<'_>, Shift>) -> Result<(), CliError>,
-) -> Result<(), CliError> {
+) -> Result<image::RgbImage, CliError> {
     let mut buf = vec![0u8; w as usize * h as usize * 3];
     {
         let root = Canvas(BitMapBackend::with_buffer(&mut buf, (w, h))).into_drawing_area();
@@ -59,10 +57,24 @@ pub fn png(
         draw(&root)?;
         root.present().map_err(drawing)?;
     }
-    let img = image::RgbImage::from_raw(w, h, buf)
-        .ok_or_else(|| CliError::Io("picture buffer of the wrong size".into()))?;
+    image::RgbImage::from_raw(w, h, buf)
+        .ok_or_else(|| CliError::Io("picture buffer of the wrong size".into()))
+}
+
+/// Writes `img` to `path` as PNG.
+pub fn save(path: &Path, img: &image::RgbImage) -> Result<(), CliError> {
     img.save(path)
         .map_err(|e| CliError::Io(format!("cannot write {}: {e}", path.display())))
+}
+
+/// Draws a `w` × `h` picture with `draw` (on a cleared background) and writes it to
+/// `path` as PNG.
+pub fn png(
+    path: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<Canvas<'_>, Shift>) -> Result<(), CliError>,
+) -> Result<(), CliError> {
+    save(path, &render(size, draw)?)
 }
 
 /// One line of a chart: its legend label and its (x, y) points, with an optional error

@@ -54,19 +54,27 @@ pub struct SweepArgs {
 }
 
 /// The outcome of one member.
-struct Row {
-    index: usize,
-    label: String,
-    seed: u64,
-    params: SimParams,
-    wall: f64,
-    events: u64,
-    fields: Fields,
-    conv: Convection,
+pub(crate) struct Row {
+    /// Member index.
+    pub index: usize,
+    /// Member label (its directory's name).
+    pub label: String,
+    /// Its seed.
+    pub seed: u64,
+    /// Its parameters.
+    pub params: SimParams,
+    /// Wall time of the run, s.
+    pub wall: f64,
+    /// Events of the run.
+    pub events: u64,
+    /// Its time-averaged fields.
+    pub fields: Fields,
+    /// Their convection analysis.
+    pub conv: Convection,
 }
 
 /// Runs one parameter set: warm-up, then fields for `time` s.
-fn measure(
+pub(crate) fn measure(
     params: SimParams,
     seed: u64,
     warmup: f64,
@@ -151,7 +159,8 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-fn write_member(out: &Path, scene: &str, r: &Row) -> Result<(), CliError> {
+/// Writes member `r`'s directory `out/LABEL`: summary.json, fields.json and the maps.
+pub(crate) fn write_member(out: &Path, scene: &str, r: &Row) -> Result<(), CliError> {
     let dir = out.join(&r.label);
     std::fs::create_dir_all(&dir)
         .map_err(|e| CliError::Io(format!("cannot create {}: {e}", dir.display())))?;

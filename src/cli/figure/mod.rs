@@ -1,0 +1,233 @@
+//! `grainbox figure fig2|fig3|fig4`: one command per figure of the paper. It runs the
+//! members the figure needs (in parallel, seeded; a member already done in `--out` is not
+//! run again), draws the figure in the paper's layout, writes a CSV of every number drawn
+//! and `claims.csv` (one row per claim of the paper: what grainbox measured for it, with
+//! its error, and whether the claim holds at that error), and `figure.json` (the run's
+//! settings, cost and the panels' places in the picture).
+
+mod claims;
+mod estimate;
+mod fig2;
+mod fig3;
+mod fig4;
+mod layout;
+mod members;
+mod run;
+
+use std::cell::RefCell;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::{Args, ValueEnum};
+use serde_json::json;
+
+use super::CliError;
+use super::args::{self, FieldFlags, Setting, apply};
+use grainbox_core::{ParamKey, SimParams};
+use members::Plan;
+
+/// Which figure of the paper.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Which {
+    /// The experiment's fields, straight and inclined walls.
+    Fig2,
+    /// Boxes of different width with the same layers at rest.
+    Fig3,
+    /// Roll width against v0² for several g_eff.
+    Fig4,
+}
+
+impl Which {
+    /// Its name (`fig2` …).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Fig2 => "fig2",
+            Self::Fig3 => "fig3",
+            Self::Fig4 => "fig4",
+        }
+    }
+}
+
+/// Flags of `grainbox figure`.
+#[derive(Args, Debug)]
+pub struct FigureArgs {
+    /// The figure.
+    #[arg(value_enum)]
+    pub figure: Which,
+    /// A rough figure in a few minutes on 2 cores (fewer seeds, shorter runs, fewer
+    /// points); without it, the full figure of docs/paper.md.
+    #[arg(long)]
+    pub quick: bool,
+    /// Override a parameter of every member, `key=value` (repeatable); the keys a figure
+    /// varies itself are refused.
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = args::setting)]
+    pub sets: Vec<Setting>,
+    /// fig3: the box widths, mm, comma-separated [default: 180,360,720,1440].
+    #[arg(long, value_delimiter = ',', value_parser = args::positive)]
+    pub lx: Option<Vec<f64>>,
+    /// fig3: layers at rest N·σ/Lx [default: 2.78, i.e. 1000 disks in 360 mm].
+    #[arg(long, value_parser = args::positive)]
+    pub layers: Option<f64>,
+    /// fig4: the g_eff values, mm/s², comma-separated.
+    #[arg(long, value_delimiter = ',', value_parser = args::positive)]
+    pub g: Option<Vec<f64>>,
+    /// fig4: the v0² values, mm²/s², comma-separated.
+    #[arg(long, value_delimiter = ',', value_parser = args::positive)]
+    pub v0sq: Option<Vec<f64>>,
+    /// Seeded runs per point [default: 2 quick, 4 full; fig4: 1 quick, 3 full].
+    #[arg(long, value_parser = args::at_least_one)]
+    pub seeds: Option<usize>,
+    /// Base seed; member k uses seed + k.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Simulated warm-up of each run, s [default: 30 quick, 50 full].
+    #[arg(long, value_parser = args::non_negative)]
+    pub warmup: Option<f64>,
+    /// Simulated averaging time of each run, s [default: 100 quick, 400 full; fig4
+    /// full: 300].
+    #[arg(long, value_parser = args::positive)]
+    pub time: Option<f64>,
+    /// The fields' cells and sampling interval.
+    #[command(flatten)]
+    pub fields: FieldFlags,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_parser = args::at_least_one)]
+    pub jobs: Option<usize>,
+    /// Output directory (created if missing); the members go to `DIR/members/`.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+impl FigureArgs {
+    /// `params` with the `--set`s applied.
+    fn base(&self, params: SimParams) -> Result<SimParams, CliError> {
+        apply(params, &self.sets)
+    }
+
+    /// `params` checked as a whole.
+    fn resolve(&self, params: SimParams) -> Result<SimParams, CliError> {
+        params
+            .validate()
+            .map_err(|e| CliError::BadInput(e.to_string()))?;
+        Ok(params)
+    }
+}
+
+/// Refuses a `--set` of any of `keys` (the figure varies them itself), saying `why`.
+fn reject(args: &FigureArgs, keys: &[ParamKey], why: &str) -> Result<(), CliError> {
+    match args.sets.iter().find(|s| keys.contains(&s.key)) {
+        Some(s) => Err(CliError::BadInput(format!("--set {s}: {why}"))),
+        None => Ok(()),
+    }
+}
+
+/// Where a figure goes, and the panels placed so far (for figure.json).
+pub struct Output {
+    /// The output directory.
+    pub dir: PathBuf,
+    placed: RefCell<Vec<serde_json::Value>>,
+}
+
+impl Output {
+    /// Notes where the panels of picture `name` went.
+    fn placed(&self, name: &str, panels: Vec<layout::Placed>) -> Result<(), CliError> {
+        self.placed
+            .borrow_mut()
+            .push(json!({ "picture": name, "panels": panels }));
+        Ok(())
+    }
+}
+
+/// Runs `grainbox figure`.
+pub fn figure(args: &FigureArgs) -> Result<(), CliError> {
+    let which = args.figure;
+    let quick = args.quick;
+    let (seeds, warmup, time) = match which {
+        Which::Fig4 => (
+            if quick { 1 } else { 3 },
+            if quick { 30.0 } else { 50.0 },
+            if quick { 100.0 } else { 300.0 },
+        ),
+        _ => (
+            if quick { 2 } else { 4 },
+            if quick { 30.0 } else { 50.0 },
+            if quick { 100.0 } else { 400.0 },
+        ),
+    };
+    let (seeds, warmup, time) = (
+        args.seeds.unwrap_or(seeds),
+        args.warmup.unwrap_or(warmup),
+        args.time.unwrap_or(time),
+    );
+    let (points, per_line) = match which {
+        Which::Fig2 => (fig2::points(args)?, 0),
+        Which::Fig3 => (fig3::points(args)?, 0),
+        Which::Fig4 => fig4::points(args)?,
+    };
+    let plan = Plan::new(&points, seeds, args.seed, warmup, time);
+    let out = Output {
+        dir: args.out.clone(),
+        placed: RefCell::new(Vec::new()),
+    };
+    let members = out.dir.join("members");
+    let clock = Instant::now();
+    eprintln!(
+        "grainbox figure {}: {} points × {seeds} seeds = {} runs of {warmup} + {time} simulated s",
+        which.name(),
+        points.len(),
+        plan.members.len()
+    );
+    run::run(
+        which.name(),
+        &plan,
+        &members,
+        args.fields.config(),
+        args.jobs,
+    )?;
+    let outcomes = members::load(&members, &plan)?;
+    let claims = match which {
+        Which::Fig2 => fig2::finish(&out, &outcomes)?,
+        Which::Fig3 => fig3::finish(&out, &outcomes, points.len())?,
+        Which::Fig4 => fig4::finish(&out, &outcomes, points.len(), per_line)?,
+    };
+    claims::write(&out.dir.join("claims.csv"), &claims)?;
+    let cost: (f64, u64) = outcomes.iter().fold((0.0, 0), |(w, e), o| {
+        (
+            w + o.summary["wall_time_s"].as_f64().unwrap_or(0.0),
+            e + o.summary["events"].as_u64().unwrap_or(0),
+        )
+    });
+    let summary = json!({
+        "figure": which.name(),
+        "quick": quick,
+        "points": points.len(),
+        "seeds": seeds,
+        "warmup_s": warmup,
+        "time_s": time,
+        "members": plan.members.len(),
+        "wall_s": clock.elapsed().as_secs_f64(),
+        "member_wall_s": cost.0,
+        "events": cost.1,
+        "pictures": *out.placed.borrow(),
+        "version": env!("CARGO_PKG_VERSION"),
+    });
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| CliError::Io(e.to_string()))?;
+    std::fs::write(out.dir.join("figure.json"), text + "\n")?;
+    for c in &claims {
+        println!(
+            "{:<9} {}: {} ± {} — {}",
+            c.verdict.as_str(),
+            c.claim,
+            crate::app::maps::format_value(c.measured.value),
+            crate::app::maps::format_value(c.measured.se),
+            c.basis
+        );
+    }
+    eprintln!(
+        "grainbox figure {}: done in {:.0} s wall; wrote {}",
+        which.name(),
+        clock.elapsed().as_secs_f64(),
+        out.dir.display()
+    );
+    Ok(())
+}
