@@ -19,6 +19,7 @@ use egui_kittest::wgpu::WgpuTestRenderer;
 use egui_kittest::{Harness, HarnessBuilder};
 
 use crate::GrainboxApp;
+use crate::app::lesson::STEPS;
 use crate::app::session::Session;
 use crate::app::state::{Layout, Overlays, Settings};
 use crate::app::{panel, view};
@@ -180,6 +181,11 @@ pub struct Shot {
     pub size: [u32; 2],
     /// Light or dark theme.
     pub theme: egui::Theme,
+    /// Presentation mode (the app view: the panel folded, large readouts).
+    pub present: bool,
+    /// The lesson step shown (index into [`crate::app::lesson::STEPS`]; its layers), if
+    /// any; [`Shot::lesson_step`] takes its scene and changes too.
+    pub lesson: Option<usize>,
 }
 
 impl Shot {
@@ -197,7 +203,21 @@ impl Shot {
             view,
             size: view.default_size(),
             theme: egui::Theme::Dark,
+            present: false,
+            lesson: None,
         })
+    }
+
+    /// A snapshot of `view` showing step `k` (0-based) of the lesson: its scene, its
+    /// changes and its layers, otherwise as [`Shot::new`].
+    pub fn lesson_step(k: usize, view: View) -> Result<Self, String> {
+        let step = STEPS
+            .get(k)
+            .ok_or_else(|| format!("no lesson step with index {k} (there are {})", STEPS.len()))?;
+        let mut shot = Self::new(step.scene, view)?;
+        shot.params = step.params()?;
+        shot.lesson = Some(k);
+        Ok(shot)
     }
 
     /// The same snapshot with `key` set to `value`, if the parameters stay valid.
@@ -235,7 +255,12 @@ impl Shot {
 /// reached).
 pub fn session(shot: &Shot) -> Result<Session, String> {
     shot.check()?;
-    let (overlays, layout) = shot.view.overlays_and_layout();
+    let (mut overlays, layout) = shot.view.overlays_and_layout();
+    if let Some(step) = shot.lesson.and_then(|k| STEPS.get(k))
+        && matches!(shot.view, View::App)
+    {
+        overlays = step.overlays;
+    }
     let settings = Settings {
         scene: shot.scene.clone(),
         params: shot.params,
@@ -243,6 +268,8 @@ pub fn session(shot: &Shot) -> Result<Session, String> {
         running: false,
         overlays,
         layout,
+        present: shot.present,
+        lesson: shot.lesson,
         ..Settings::default()
     };
     let mut session = Session::new(settings);

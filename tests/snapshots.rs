@@ -141,6 +141,25 @@ fn panel_light() {
     check("panel_light", &s);
 }
 
+/// Presentation mode on a classroom projector (1024 × 768) during the lesson's second
+/// step: the panel folded into its strip, the large readouts, the lesson bar.
+#[test]
+fn present_lesson_1024x768() {
+    let mut s = Shot::lesson_step(1, View::App).expect("a lesson step");
+    s.present = true;
+    s.size = [1024, 768];
+    check("present_lesson_1024x768", &s);
+}
+
+/// Presentation mode at full HD (1920 × 1080) on the default scene, no lesson.
+#[test]
+fn present_1920x1080() {
+    let mut s = shot("experiment", View::App);
+    s.present = true;
+    s.size = [1920, 1080];
+    check("present_1920x1080", &s);
+}
+
 /// Renders the baseline `name`'s shot of `scene` and `view` with `key` set to `value` on
 /// every backend, and requires it to fail the baseline by more than [`MAX_FAILED_PIXELS`]
 /// pixels. Compared against a copy of the baseline, so that nothing is written next to

@@ -38,6 +38,28 @@ pub fn scene_keys() -> String {
     format!("keys: {}", names.join(", "))
 }
 
+/// Every key in one text, a line each (the hover text of presentation mode's strip).
+pub fn summary() -> String {
+    let mut lines = vec![
+        "space: pause or play · r: start again · s: one step".to_owned(),
+        "p: presentation mode on or off".to_owned(),
+    ];
+    for (key, param, step) in STEPS {
+        let name = key.name();
+        lines.push(format!(
+            "{} / Shift+{name}: {} up / down by {step}",
+            name.to_lowercase(),
+            param.spec().label
+        ));
+    }
+    lines.push(scene_keys());
+    lines.push(
+        "right arrow or Page Down, left arrow or Page Up: the lesson's next or previous step"
+            .to_owned(),
+    );
+    lines.join("\n")
+}
+
 /// `param` one step up (`sign` = 1) or down (−1) from `now`, within its slider's range
 /// (N: whole disks, at least 1).
 pub fn stepped(param: ParamKey, now: f64, step: f64, sign: f64) -> ParamValue {
@@ -144,5 +166,6 @@ mod tests {
         assert!(hint(ParamKey::Freq).is_some_and(|h| h.contains("Shift+F")));
         assert!(hint(ParamKey::Alpha).is_none());
         assert!(scene_keys().starts_with("keys: 1 experiment, 2 "));
+        assert!(summary().contains("w / Shift+W: wall restitution α_w up / down by 0.05"));
     }
 }

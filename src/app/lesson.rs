@@ -196,13 +196,14 @@ fn walls_minus_middle(f: &Fields, v: &[f64], se: &[f64]) -> (f64, f64) {
 }
 
 impl Claim {
-    /// Whether the claim holds for `fields` and their analysis `c`; `earlier` holds the
-    /// analyses of the steps before (for comparisons). The error says what was measured.
+    /// Whether the claim holds for `fields` and their analysis `c`; `earlier[k]` holds
+    /// the analysis of step `k` before this one where a comparison needs it. The error
+    /// says what was measured.
     pub fn check(
         &self,
         fields: &Fields,
         c: &Convection,
-        earlier: &[Convection],
+        earlier: &[Option<Convection>],
     ) -> Result<(), String> {
         let fail = |what: String| Err(format!("{self:?}: {what}"));
         match *self {
@@ -248,8 +249,8 @@ impl Claim {
                 }
             }
             Claim::NarrowerThan(k) => {
-                let Some(then) = earlier.get(k) else {
-                    return fail(format!("no step {k} before this one"));
+                let Some(Some(then)) = earlier.get(k) else {
+                    return fail(format!("step {} was not measured before this one", k + 1));
                 };
                 let (w0, e0, w1, e1) = (
                     then.cell_width,

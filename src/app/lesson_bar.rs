@@ -1,6 +1,6 @@
 //! The lesson's bar under the view: the step's title, its caption, what to look at, and
-//! previous / next (also ← → and Page Up / Page Down, as a presenter's clicker sends
-//! them). The steps themselves are data ([`super::lesson`]).
+//! previous / next (also the left and right arrows and Page Up / Page Down, as a
+//! presenter's clicker sends them). The steps themselves are data ([`super::lesson`]).
 
 use egui::{RichText, Ui};
 
@@ -24,18 +24,18 @@ pub fn show(ui: &mut Ui, session: &mut Session, big: bool) {
         if ui
             .add_enabled(
                 k > 0,
-                egui::Button::new(RichText::new("◀ previous").size(size)),
+                egui::Button::new(RichText::new("‹ previous").size(size)),
             )
-            .on_hover_text("← or Page Up")
+            .on_hover_text("key: left arrow or Page Up")
             .clicked()
         {
             go = Some(k - 1);
         }
         let last = k + 1 == STEPS.len();
-        let next = if last { "end ✔" } else { "next ▶" };
+        let next = if last { "end" } else { "next ›" };
         if ui
             .button(RichText::new(next).size(size))
-            .on_hover_text("→ or Page Down")
+            .on_hover_text("key: right arrow or Page Down")
             .clicked()
         {
             go = Some(k + 1);

@@ -23,6 +23,7 @@ pub mod measure;
 pub mod panel;
 pub mod plots;
 pub mod present;
+pub mod probe;
 pub mod readouts;
 pub mod reference;
 pub mod session;
@@ -36,6 +37,8 @@ pub mod view;
 pub mod web;
 pub mod world;
 
+#[cfg(test)]
+mod classroom_tests;
 #[cfg(test)]
 mod tests;
 

@@ -69,7 +69,7 @@ fn lesson(ui: &mut Ui, session: &mut Session) {
             .button(format!("Lesson: {}", super::lesson::TITLE))
             .on_hover_text(format!(
                 "{} steps through the paper's argument, each with what to look at; \
-                 → and ← (or Page Down and Page Up) step through it",
+                 the right and left arrows (or Page Down and Page Up) step through it",
                 super::lesson::STEPS.len()
             ))
             .clicked()
@@ -309,19 +309,22 @@ fn view(ui: &mut Ui, session: &mut Session, ab_value: &mut String) {
         ui.checkbox(&mut s.overlays.density, "density ν");
         ui.checkbox(&mut s.overlays.temperature, "temperature T");
     });
-    let mut on = s.tracers > 0;
     ui.horizontal(|ui| {
-        ui.checkbox(&mut on, "tracers").on_hover_text(
-            "follow a few disks, each in its own colour, with a trail of its last 3 s: \
-             watch one sink along a wall and rise in the middle",
-        );
-        if on {
+        let mut on = s.tracers > 0;
+        let toggled = ui
+            .checkbox(&mut on, "tracers")
+            .on_hover_text(
+                "follow a few disks, each in its own colour, with a trail of its last 3 s: \
+                 watch one sink along a wall and rise in the middle",
+            )
+            .changed();
+        if toggled {
+            s.tracers = if on { DEFAULT_TRACERS } else { 0 };
+        }
+        if s.tracers > 0 {
             ui.add(Slider::new(&mut s.tracers, 1..=MAX_TRACERS).text("followed"));
         }
     });
-    if on != (s.tracers > 0) {
-        s.tracers = if on { DEFAULT_TRACERS } else { 0 };
-    }
     ui.horizontal(|ui| {
         ui.checkbox(&mut s.colour_by_speed, "colour disks by speed");
         ui.checkbox(&mut s.whole_box, "whole box").on_hover_text(

@@ -15,7 +15,9 @@ pub const SCALE: f32 = 2.0;
 /// The usual size of the readouts' text, points (egui's body text).
 pub const BODY: f32 = 14.0;
 /// Width of the folded panel, points.
-pub const STRIP_W: f32 = 64.0;
+pub const STRIP_W: f32 = 96.0;
+/// Size of the folded panel's words, points.
+pub const STRIP_TEXT: f32 = 20.0;
 
 /// The readouts of one simulation in words, for a class: "converged", "2 rolls, sinking
 /// at both walls", "intensity 27.1 ± 0.4 mm/s".
@@ -99,22 +101,21 @@ pub fn readouts(ui: &mut Ui, session: &Session) {
     });
 }
 
-/// The folded panel: open it, play/pause, reset, leave presentation mode.
+/// The folded panel: open it, play/pause, reset, the keys (on hover), leave
+/// presentation mode. (Words, not symbols: the app's one font has no ▶ or ✕.)
 pub fn strip(ui: &mut Ui, session: &mut Session, open: &mut bool) {
-    let font = FontId::proportional(SCALE * BODY);
-    let big = |text: &str| RichText::new(text).font(font.clone());
-    ui.vertical_centered(|ui| {
-        let label = if *open { "«" } else { "»" };
-        let hover = if *open {
-            "fold the panel"
+    let big = |text: &str| RichText::new(text).font(FontId::proportional(STRIP_TEXT));
+    ui.vertical_centered_justified(|ui| {
+        let (label, hover) = if *open {
+            ("«", "fold the panel")
         } else {
-            "open the panel"
+            ("»", "open the panel")
         };
         if ui.button(big(label)).on_hover_text(hover).clicked() {
             *open = !*open;
         }
         let running = session.settings.running;
-        let play = if running { "❚❚" } else { "▶" };
+        let play = if running { "pause" } else { "play" };
         if ui
             .button(big(play))
             .on_hover_text("space: pause or play")
@@ -123,14 +124,15 @@ pub fn strip(ui: &mut Ui, session: &mut Session, open: &mut bool) {
             session.settings.running = !running;
         }
         if ui
-            .button(big("↺"))
+            .button(big("reset"))
             .on_hover_text("r: start again from t = 0")
             .clicked()
         {
             session.restart();
         }
+        ui.label(big("keys")).on_hover_text(super::keys::summary());
         if ui
-            .button(big("✕"))
+            .button(big("exit"))
             .on_hover_text("p: leave presentation mode")
             .clicked()
         {

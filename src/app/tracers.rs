@@ -46,7 +46,7 @@ pub fn draw_tracers(painter: &Painter, world: &World, t: &BoxTransform) {
 /// One trail: polylines of joined points, each chunk as opaque as its age allows.
 fn draw_trail(painter: &Painter, trail: &Trail, t: &BoxTransform, now: f64, colour: Color32) {
     let mut line: Vec<Pos2> = Vec::with_capacity(CHUNK + 1);
-    let mut age = 0.0;
+    let (mut age, mut prev_t) = (0.0, now);
     let flush = |line: &mut Vec<Pos2>, age: f64| {
         if line.len() >= 2 {
             let fade = (1.0 - age / TRAIL_SECONDS).clamp(0.0, 1.0) as f32;
@@ -63,14 +63,17 @@ fn draw_trail(painter: &Painter, trail: &Trail, t: &BoxTransform, now: f64, colo
         if !p.joined {
             flush(&mut line, age);
         } else if line.len() > CHUNK {
+            // A new chunk starts where the last one ended, as old as its end.
             let last = line[line.len() - 1];
             flush(&mut line, age);
             line.push(last);
+            age = now - prev_t;
         }
         if line.is_empty() {
             age = now - p.t;
         }
         line.push(pos);
+        prev_t = p.t;
     }
     flush(&mut line, age);
 }

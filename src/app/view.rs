@@ -339,6 +339,12 @@ fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
     if let Some(top) = top {
         draw_cut(&painter, sim.geometry(), &t, top);
     }
+    if let Some(snap) = snap
+        && (pane.layers.cells || !maps.is_empty())
+    {
+        let id = ui.scope_id().with(("probe", world_index, pane.title));
+        super::probe::show(ui, &inside, &snap.fields, &t, shown, id);
+    }
     let phase = phase_note(world);
     if !phase.is_empty() {
         note(&painter, shown, &phase, text);

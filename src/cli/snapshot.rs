@@ -8,6 +8,7 @@ use clap::builder::PossibleValuesParser;
 
 use super::CliError;
 use super::args::{self, Setting, apply};
+use crate::app::lesson::STEPS;
 use crate::snapshot::{Backend, MAX_TIME, Shot, View, render};
 use grainbox_core::Scene;
 
@@ -41,6 +42,13 @@ pub struct SnapshotArgs {
     /// wgpu backend: auto (Vulkan, else GL; software adapters first), gl or vulkan.
     #[arg(long, default_value = "auto", value_parser = PossibleValuesParser::new(Backend::NAMES))]
     pub backend: String,
+    /// Presentation mode (app view): the panel folded into a strip, large readouts.
+    #[arg(long)]
+    pub present: bool,
+    /// Show step K of the lesson (1 to 6; app view): its scene, changes and layers, with
+    /// `--set` on top (`--scene` is then ignored).
+    #[arg(long, value_name = "K")]
+    pub lesson: Option<usize>,
     /// Output file (.png).
     #[arg(long)]
     pub out: PathBuf,
@@ -71,9 +79,18 @@ pub fn shot(args: &SnapshotArgs) -> Result<Shot, CliError> {
     let bad = |flag: &str, e: String| CliError::BadInput(format!("{flag}: {e}"));
     let view = View::from_name(&args.view)
         .ok_or_else(|| bad("--view", format!("unknown view '{}'", args.view)))?;
-    let params = apply(args.scene.params, &args.sets)?;
-    let mut shot = Shot::new(args.scene.name, view).map_err(|e| bad("--scene", e))?;
-    shot.params = params;
+    let mut shot = match args.lesson {
+        Some(k) if !(1..=STEPS.len()).contains(&k) => {
+            return Err(bad(
+                "--lesson",
+                format!("{k}: use a step from 1 to {}", STEPS.len()),
+            ));
+        }
+        Some(k) => Shot::lesson_step(k - 1, view).map_err(|e| bad("--lesson", e))?,
+        None => Shot::new(args.scene.name, view).map_err(|e| bad("--scene", e))?,
+    };
+    shot.params = apply(shot.params, &args.sets)?;
+    shot.present = args.present;
     shot.seed = args.seed;
     shot.time = args.time;
     if let Some(size) = args.size {
