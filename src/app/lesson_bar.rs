@@ -20,7 +20,7 @@ pub fn show(ui: &mut Ui, session: &mut Session, big: bool) {
     let size = if big { SCALE * BODY } else { 1.15 * BODY };
     let mut go = None;
     ui.add_space(4.0);
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         if ui
             .add_enabled(
                 k > 0,

@@ -12,7 +12,7 @@ use grainbox_measure::tracers::{TRAIL_SECONDS, Trail};
 /// Points of a trail drawn with one opacity (the fade is in steps of this many).
 const CHUNK: usize = 8;
 /// Width of a trail, points.
-const TRAIL_WIDTH: f32 = 2.0;
+const TRAIL_WIDTH: f32 = 1.5;
 
 /// The colour of tracer `k`: hues a golden angle apart, so that neighbours differ most
 /// and no two of the first 50 are alike; bright, to stand out of the white disks and
@@ -50,7 +50,7 @@ fn draw_trail(painter: &Painter, trail: &Trail, t: &BoxTransform, now: f64, colo
     let flush = |line: &mut Vec<Pos2>, age: f64| {
         if line.len() >= 2 {
             let fade = (1.0 - age / TRAIL_SECONDS).clamp(0.0, 1.0) as f32;
-            let c = colour.gamma_multiply(0.15 + 0.85 * fade);
+            let c = colour.gamma_multiply(0.05 + 0.8 * fade * fade);
             painter.add(Shape::line(
                 std::mem::take(line),
                 Stroke::new(TRAIL_WIDTH, c),

@@ -337,7 +337,7 @@ fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
         draw_flow(&inside, snap, contours, &t);
     }
     if let Some(top) = top {
-        draw_cut(&painter, sim.geometry(), &t, top);
+        draw_cut(&painter, sim.geometry(), &t, top, 0.5 * (1.0 + text));
     }
     if let Some(snap) = snap
         && (pane.layers.cells || !maps.is_empty())
@@ -357,6 +357,7 @@ fn draw_cut(
     geom: &grainbox_core::geometry::BoxGeometry,
     t: &BoxTransform,
     top: f64,
+    scale: f32,
 ) {
     let (a, b) = (
         t.to_screen(geom.x_left(top), top),
@@ -372,7 +373,7 @@ fn draw_cut(
     let text = cut_label(top, geom.ly);
     let galley = painter.layout(
         text,
-        FontId::proportional(10.0),
+        FontId::proportional(10.0 * scale),
         CUT_COLOUR,
         (b.x - a.x - 4.0).max(40.0),
     );
