@@ -2,7 +2,10 @@
 //! state of a scene is run for the same simulated time with the app's field sampler
 //! alone and with the tracers beside it (the trajectory is the same either way: only the
 //! recording differs), in rounds that alternate which goes first; the cost is the median
-//! of the rounds' wall-time ratios (with / without − 1), with the medians of each.
+//! of the rounds' wall-time ratios (with / without − 1), with the medians of each. On a
+//! noisy machine count instructions instead: under `valgrind --tool=callgrind` the
+//! inclusive counts of `run_with_tracers` and `run_without_tracers` are the two runs
+//! (docs/benchmarks.md, "Tracers").
 
 use std::time::Instant;
 
@@ -41,27 +44,35 @@ fn timed(mut sim: Simulation, time: f64, sampler: &mut dyn Sampler) -> f64 {
     clock.elapsed().as_secs_f64()
 }
 
+/// Wall time of a run feeding the field sampler alone, s. Not inlined, so that a
+/// profiler (callgrind's inclusive counts) sees the two runs apart.
+#[inline(never)]
+fn run_without_tracers(sim: &Simulation, time: f64) -> f64 {
+    let mut fields = FieldSampler::new(sim, FieldConfig::default());
+    timed(sim.clone(), time, &mut fields)
+}
+
+/// Wall time of the same run feeding the field sampler and `count` tracers, s (not
+/// inlined, as [`run_without_tracers`]).
+#[inline(never)]
+fn run_with_tracers(sim: &Simulation, count: usize, time: f64) -> f64 {
+    let mut fields = FieldSampler::new(sim, FieldConfig::default());
+    let mut tracers = Tracers::with_count(sim, count);
+    let mut both = Pair {
+        a: &mut fields,
+        b: &mut tracers,
+    };
+    timed(sim.clone(), time, &mut both)
+}
+
 /// Wall time of one run without tracers and one with, s.
 fn round(sim: &Simulation, count: usize, time: f64, tracers_first: bool) -> (f64, f64) {
-    let without = |sim: &Simulation| {
-        let mut fields = FieldSampler::new(sim, FieldConfig::default());
-        timed(sim.clone(), time, &mut fields)
-    };
-    let with = |sim: &Simulation| {
-        let mut fields = FieldSampler::new(sim, FieldConfig::default());
-        let mut tracers = Tracers::with_count(sim, count);
-        let mut both = Pair {
-            a: &mut fields,
-            b: &mut tracers,
-        };
-        timed(sim.clone(), time, &mut both)
-    };
     if tracers_first {
-        let w = with(sim);
-        (without(sim), w)
+        let w = run_with_tracers(sim, count, time);
+        (run_without_tracers(sim, time), w)
     } else {
-        let wo = without(sim);
-        (wo, with(sim))
+        let wo = run_without_tracers(sim, time);
+        (wo, run_with_tracers(sim, count, time))
     }
 }
 
