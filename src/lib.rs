@@ -18,6 +18,7 @@
 //!   headless (tests, `grainbox snapshot`).
 
 pub mod app;
+pub mod map_scale;
 pub mod palette;
 
 #[cfg(not(target_arch = "wasm32"))]

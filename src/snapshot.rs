@@ -23,6 +23,7 @@ use crate::app::lesson::STEPS;
 use crate::app::session::Session;
 use crate::app::state::{Layout, Overlays, Settings};
 use crate::app::{panel, view};
+use crate::map_scale::MapScale;
 use grainbox_core::{ParamKey, ParamValue, SimParams, Simulation, scenes};
 
 /// Most simulated time a snapshot runs for while waiting for its picture, s.
@@ -186,6 +187,8 @@ pub struct Shot {
     /// The lesson step shown (index into [`crate::app::lesson::STEPS`]; its layers), if
     /// any; [`Shot::lesson_step`] takes its scene and changes too.
     pub lesson: Option<usize>,
+    /// The colour scale of the value maps.
+    pub scale: MapScale,
 }
 
 impl Shot {
@@ -205,6 +208,7 @@ impl Shot {
             theme: egui::Theme::Dark,
             present: false,
             lesson: None,
+            scale: MapScale::Paper,
         })
     }
 
@@ -270,6 +274,7 @@ pub fn session(shot: &Shot) -> Result<Session, String> {
         layout,
         present: shot.present,
         lesson: shot.lesson,
+        scale: shot.scale,
         ..Settings::default()
     };
     let mut session = Session::new(settings);

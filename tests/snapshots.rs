@@ -141,6 +141,14 @@ fn panel_light() {
     check("panel_light", &s);
 }
 
+/// The colour-blind-safe scale: the temperature map and its bar in cividis.
+#[test]
+fn view_temperature_cividis() {
+    let mut s = shot("experiment", View::Temperature);
+    s.scale = grainbox::map_scale::MapScale::Cividis;
+    check("view_temperature_cividis", &s);
+}
+
 /// Presentation mode on a classroom projector (1024 × 768) during the lesson's second
 /// step: the panel folded into its strip, the large readouts, the lesson bar.
 #[test]

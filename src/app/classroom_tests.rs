@@ -136,6 +136,7 @@ fn every_classroom_text_can_be_drawn_with_the_apps_font() {
     for (_, param, _) in super::keys::STEPS {
         texts.extend(super::keys::hint(param));
     }
+    texts.extend(crate::map_scale::MapScale::ALL.map(|s| s.label().to_owned()));
     for step in &STEPS {
         texts.extend([step.title, step.caption, step.look].map(str::to_owned));
     }

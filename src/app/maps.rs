@@ -8,6 +8,7 @@ use egui::{Align2, Color32, ColorImage, FontId, Painter, Rect, TextureHandle, Te
 use super::accuracy;
 use super::measure::Snapshot;
 use super::transform::BoxTransform;
+use crate::map_scale::MapScale;
 use crate::palette;
 use grainbox_measure::display::{Significance, robust_range};
 use grainbox_measure::fields::Fields;
@@ -118,11 +119,17 @@ impl MapKind {
         }
     }
 
-    /// Colour of `v` on the scale `lo..hi` (grey for NaN: no data).
-    pub fn colour(self, v: f64, lo: f64, hi: f64) -> Color32 {
+    /// Colour of `v` on the range `lo..hi` of colour scale `scale` (grey for NaN: no
+    /// data; the error maps keep their own scale).
+    pub fn colour(self, scale: MapScale, v: f64, lo: f64, hi: f64) -> Color32 {
+        let s = if hi > lo {
+            (v - lo) / (hi - lo)
+        } else {
+            f64::from(u8::from(v > lo))
+        };
         let [r, g, b] = match self {
-            MapKind::Density => palette::density(v, lo, hi),
-            MapKind::Temperature => palette::temperature_between(v, lo, hi),
+            MapKind::Density => scale.at(s, |s| palette::density(s, 0.0, 1.0)),
+            MapKind::Temperature => scale.at(s, |s| palette::temperature_between(s, 0.0, 1.0)),
             MapKind::DensityError | MapKind::TemperatureError => {
                 return accuracy::error_colour(v);
             }
@@ -134,11 +141,17 @@ impl MapKind {
     /// colour, faded towards the "no data" grey as far as it is too noisy to be data
     /// ([`MapKind::opacity`]); `None` outside the box. The app's maps and the command
     /// line's PNGs colour their cells with it.
-    pub fn cell_colour(self, f: &Fields, k: usize, (lo, hi): (f64, f64)) -> Option<Color32> {
+    pub fn cell_colour(
+        self,
+        scale: MapScale,
+        f: &Fields,
+        k: usize,
+        (lo, hi): (f64, f64),
+    ) -> Option<Color32> {
         if f.open_area[k] <= 0.0 {
             return None;
         }
-        let c = self.colour(self.value(f, k), lo, hi);
+        let c = self.colour(scale, self.value(f, k), lo, hi);
         let a = self.opacity(f, k) as f32;
         Some(if a < 1.0 {
             // Fade into the "no data" grey: a noisy cell is not a low value.
@@ -162,8 +175,8 @@ impl MapKind {
 
 /// The map of `kind` as an image: row 0 at the top (the highest cells), cells outside the
 /// box transparent, cells without data grey, cells too noisy to be data faded out
-/// ([`MapKind::opacity`]).
-pub fn map_image(f: &Fields, kind: MapKind) -> ColorImage {
+/// ([`MapKind::opacity`]); coloured on `scale`.
+pub fn map_image(f: &Fields, kind: MapKind, scale: MapScale) -> ColorImage {
     let range = kind.range(f);
     let mut pixels = Vec::with_capacity(f.nx * f.ny);
     for row in 0..f.ny {
@@ -171,7 +184,7 @@ pub fn map_image(f: &Fields, kind: MapKind) -> ColorImage {
         for ix in 0..f.nx {
             let k = iy * f.nx + ix;
             pixels.push(
-                kind.cell_colour(f, k, range)
+                kind.cell_colour(scale, f, k, range)
                     .unwrap_or(Color32::TRANSPARENT),
             );
         }
@@ -189,33 +202,35 @@ pub fn grid_rect(f: &Fields, t: &BoxTransform) -> Rect {
     t.rect(x0, x1, y0, y1)
 }
 
-/// One map texture that follows a world's snapshots.
+/// One map texture that follows a world's snapshots (and the colour scale).
 #[derive(Default)]
 pub struct MapTexture {
     handle: Option<TextureHandle>,
-    version: Option<u64>,
+    version: Option<(u64, MapScale)>,
 }
 
 impl MapTexture {
-    /// The texture of `kind` for `snap`, uploaded again only when `snap` is new.
+    /// The texture of `kind` for `snap` on `scale`, uploaded again only when `snap` or
+    /// the scale is new.
     pub fn update(
         &mut self,
         ctx: &egui::Context,
         name: &str,
         snap: &Snapshot,
-        kind: MapKind,
+        (kind, scale): (MapKind, MapScale),
     ) -> &TextureHandle {
         let options = TextureOptions::NEAREST;
-        if self.version != Some(snap.version) {
-            let image = map_image(&snap.fields, kind);
+        if self.version != Some((snap.version, scale)) {
+            let image = map_image(&snap.fields, kind, scale);
             match &mut self.handle {
                 Some(h) => h.set(image, options),
                 None => self.handle = Some(ctx.load_texture(name, image, options)),
             }
-            self.version = Some(snap.version);
+            self.version = Some((snap.version, scale));
         }
-        self.handle
-            .get_or_insert_with(|| ctx.load_texture(name, map_image(&snap.fields, kind), options))
+        self.handle.get_or_insert_with(|| {
+            ctx.load_texture(name, map_image(&snap.fields, kind, scale), options)
+        })
     }
 }
 
@@ -230,8 +245,14 @@ pub fn draw_map(painter: &Painter, tex: &TextureHandle, f: &Fields, t: &BoxTrans
     painter.add(mesh);
 }
 
-/// A vertical colour bar in `rect` from `lo` (bottom) to `hi` (top), with its label.
-pub fn colour_bar(painter: &Painter, rect: Rect, kind: MapKind, (lo, hi): (f64, f64)) {
+/// A vertical colour bar in `rect` from `lo` (bottom) to `hi` (top) on `scale`, with
+/// its label.
+pub fn colour_bar(
+    painter: &Painter,
+    rect: Rect,
+    (kind, scale): (MapKind, MapScale),
+    (lo, hi): (f64, f64),
+) {
     let bar = Rect::from_min_max(
         rect.min + egui::vec2(0.0, 16.0),
         rect.max - egui::vec2(0.0, 34.0),
@@ -242,7 +263,7 @@ pub fn colour_bar(painter: &Painter, rect: Rect, kind: MapKind, (lo, hi): (f64, 
     for i in 0..=steps {
         let u = i as f32 / steps as f32;
         let y = bar.bottom() - u * bar.height();
-        let c = kind.colour(kind.bar_value(f64::from(u), (lo, hi)), lo, hi);
+        let c = kind.colour(scale, kind.bar_value(f64::from(u), (lo, hi)), lo, hi);
         let base = mesh.vertices.len() as u32;
         for x in [bar.left(), bar.right()] {
             mesh.vertices.push(Vertex {

@@ -7,7 +7,7 @@ use egui::{Color32, ComboBox, RichText, Slider, SliderClamping, Ui};
 use super::accuracy::{Convergence, Estimate, Preset, TARGET_RANGE, estimate};
 use super::measure::DT_RANGE;
 use super::session::Session;
-use super::state::{DEFAULT_TRACERS, Layout, MAX_TRACERS};
+use super::state::{DEFAULT_TRACERS, Layout, MAX_TRACERS, MapScale};
 use grainbox_core::params::{ParamKind, ParamSlider};
 use grainbox_core::{BaseModel, Gravity, ParamKey, ParamValue, scenes};
 
@@ -325,6 +325,18 @@ fn view(ui: &mut Ui, session: &mut Session, ab_value: &mut String) {
             ui.add(Slider::new(&mut s.tracers, 1..=MAX_TRACERS).text("followed"));
         }
     });
+    ComboBox::from_label("map colours")
+        .selected_text(s.scale.label())
+        .show_ui(ui, |ui| {
+            for scale in MapScale::ALL {
+                ui.selectable_value(&mut s.scale, scale, scale.label());
+            }
+        })
+        .response
+        .on_hover_text(
+            "the colour scale of the density and temperature maps (URL scale=): the \
+             paper's, or viridis or cividis, which read the same to colour-blind eyes",
+        );
     ui.horizontal(|ui| {
         ui.checkbox(&mut s.colour_by_speed, "colour disks by speed");
         ui.checkbox(&mut s.whole_box, "whole box").on_hover_text(

@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 pub use super::accuracy::AccuracySettings;
+pub use crate::map_scale::MapScale;
 use grainbox_core::{ParamKey, ParamValue, Setting, SimParams, scenes};
 pub use grainbox_measure::tracers::{DEFAULT_TRACERS, MAX_TRACERS};
 
@@ -246,6 +247,8 @@ pub struct Settings {
     /// Presentation mode: the panel folds into a strip, the view and a few large
     /// readouts fill the screen.
     pub present: bool,
+    /// The colour scale of the density and temperature maps.
+    pub scale: MapScale,
 }
 
 impl Default for Settings {
@@ -266,6 +269,7 @@ impl Default for Settings {
             tracers: DEFAULT_TRACERS,
             lesson: None,
             present: false,
+            scale: MapScale::Paper,
         }
     }
 }

@@ -11,6 +11,7 @@ use std::sync::{Arc, Mutex};
 use super::GrainboxApp;
 use super::maps::{MapKind, map_image};
 use super::state::Settings;
+use crate::map_scale::MapScale;
 use crate::palette::NO_DATA;
 use grainbox_core::{Gravity, ParamKey};
 
@@ -270,7 +271,7 @@ fn running_frames_advance_the_simulation_and_draw_the_maps() {
         let image = images.get(id).expect("the texture was uploaded");
         assert_eq!(
             *image,
-            map_image(f, kind),
+            map_image(f, kind, MapScale::Paper),
             "{kind:?}: not the latest fields"
         );
         let grey = image

@@ -12,12 +12,15 @@
 //! error, %), `box` (`gas`: the view is cut above the gas, the default; `whole`: the
 //! whole box), `tracers` (disks followed with their trails, 0 to 50; 0: off), `lesson`
 //! (a step of the lesson, 1 to 6, or `off`: like `scene`, it sets the parameters and
-//! layers that the other keys then change) and `present` (`1`: presentation mode). A bad
-//! value is ignored with a message; nothing else is affected.
+//! layers that the other keys then change), `present` (`1`: presentation mode) and `scale`
+//! (the maps' colours: `paper`, `viridis` or `cividis`). A bad value is ignored with a
+//! message; nothing else is affected.
 
 use super::accuracy::{Preset, TARGET_RANGE};
 use super::measure::DT_RANGE;
-use super::state::{DEFAULT_SCENE, Layout, MAX_TRACERS, Overlays, Settings, scene_params};
+use super::state::{
+    DEFAULT_SCENE, Layout, MAX_TRACERS, MapScale, Overlays, Settings, scene_params,
+};
 use grainbox_core::params::{PARAM_KEYS, ParamKind};
 use grainbox_core::{ParamKey, ParamValue, Setting, SimParams, placement, scenes};
 
@@ -288,6 +291,12 @@ fn apply_view_key(s: &mut Settings, key: &str, value: &str) -> Result<(), String
                 _ => return Err("use gas or whole".into()),
             }
         }
+        "scale" => {
+            s.scale = MapScale::from_name(v).ok_or_else(|| {
+                let names: Vec<&str> = MapScale::ALL.iter().map(|m| m.name()).collect();
+                format!("use {}", names.join(", "))
+            })?;
+        }
         "tracers" => {
             let n: usize = v
                 .parse()
@@ -309,7 +318,7 @@ fn apply_view_key(s: &mut Settings, key: &str, value: &str) -> Result<(), String
             return Err(format!(
                 "unknown key (known: scene, seed, {}, overlays, layout, speed, paused, ab, \
                  cell, window, fields_dt, preset, stderr, target, box, tracers, lesson, \
-                 present)",
+                 present, scale)",
                 PARAM_KEYS.join(", ")
             ));
         }
@@ -420,6 +429,9 @@ pub fn query_from_settings(s: &Settings) -> String {
     }
     if s.present {
         parts.push("present=1".to_owned());
+    }
+    if s.scale != d.scale {
+        parts.push(format!("scale={}", s.scale.name()));
     }
     parts.join("&")
 }
@@ -772,6 +784,31 @@ mod tests {
             assert!(all.contains("present=maybe"), "{all}");
             assert_eq!(out.messages.len(), 2, "{all}");
         }
+    }
+
+    #[test]
+    fn the_map_scale_is_read_and_a_bad_one_ignored() {
+        let out = from("scale=cividis");
+        assert!(out.messages.is_empty(), "{:?}", out.messages);
+        assert_eq!(out.settings.scale, MapScale::Cividis);
+        assert_eq!(
+            query_from_settings(&out.settings),
+            "scene=experiment&seed=1&scale=cividis"
+        );
+        let out = from("scale=rainbow&seed=4");
+        assert_eq!(out.settings.scale, MapScale::Paper);
+        assert_eq!(out.settings.seed, 4, "the rest applies");
+        assert_eq!(out.messages.len(), 1, "{:?}", out.messages);
+        assert!(
+            out.messages[0].contains("scale=rainbow"),
+            "{:?}",
+            out.messages
+        );
+        assert!(
+            out.messages[0].contains("paper, viridis, cividis"),
+            "{:?}",
+            out.messages
+        );
     }
 
     #[test]

@@ -15,6 +15,7 @@ use super::state::{Layout, Overlays};
 use super::tracers::draw_tracers;
 use super::transform::{BoxTransform, extent_to};
 use super::world::World;
+use crate::map_scale::MapScale;
 use grainbox_measure::display::{GAS_FRACTION, cut_label, gas_height, height_of_points, view_top};
 
 /// Height of a pane's title, points.
@@ -201,6 +202,7 @@ pub fn show(ui: &mut Ui, session: &Session, cache: &mut ViewCache) {
                 } else {
                     1.0
                 },
+                scale: s.scale,
             };
             draw_pane(ui, &job, cache);
             k += 1;
@@ -243,6 +245,8 @@ struct PaneJob<'a> {
     top: Option<f64>,
     /// How much larger than usual the pane's text is (presentation mode).
     text: f32,
+    /// The value maps' colour scale.
+    scale: MapScale,
 }
 
 fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
@@ -257,6 +261,7 @@ fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
         bars_w,
         top,
         text,
+        scale,
     } = *job;
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 4.0, Color32::from_gray(14));
@@ -294,7 +299,12 @@ fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
                 .textures
                 .entry((world_index, kind))
                 .or_default()
-                .update(ui.ctx(), &format!("map-{world_index}-{kind:?}"), snap, kind);
+                .update(
+                    ui.ctx(),
+                    &format!("map-{world_index}-{kind:?}"),
+                    snap,
+                    (kind, scale),
+                );
             let clip = if maps.len() == 2 {
                 if i == 0 {
                     Rect::from_min_max(box_rect.min, egui::pos2(mid, box_rect.max.y))
@@ -315,7 +325,7 @@ fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
                 egui::pos2(shown.right() + 6.0 + i as f32 * BAR_W, shown.top()),
                 vec2(BAR_W - 6.0, shown.height().min(260.0)),
             );
-            colour_bar(&painter, bar, kind, kind.range(&snap.fields));
+            colour_bar(&painter, bar, (kind, scale), kind.range(&snap.fields));
         }
     }
     draw_box(&inside, sim, &t);

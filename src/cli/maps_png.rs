@@ -22,6 +22,7 @@ use crate::app::flow::{self, ARROW_SPACING, PSI_NEG, PSI_POS};
 use crate::app::maps::{MapKind, format_value};
 use crate::app::transform::extent_to;
 use crate::app::view::{CUT_COLOUR, WHOLE_BOX_ABOVE};
+use crate::map_scale::MapScale;
 use grainbox_core::geometry::BoxGeometry;
 use grainbox_measure::analysis::Convection;
 use grainbox_measure::display::{GAS_FRACTION, cut_label, gas_height, view_top};
@@ -216,7 +217,7 @@ fn cells(
             break;
         }
         for ix in 0..f.nx {
-            let Some(c) = kind.cell_colour(f, iy * f.nx + ix, range) else {
+            let Some(c) = kind.cell_colour(MapScale::Paper, f, iy * f.nx + ix, range) else {
                 continue;
             };
             let (x0, x1) = (f.x0 + ix as f64 * f.cell, f.x0 + (ix + 1) as f64 * f.cell);
@@ -251,7 +252,7 @@ fn colour_bar(
     let steps = 64;
     for i in 0..steps {
         let u = (i as f64 + 0.5) / steps as f64;
-        let c = kind.colour(kind.bar_value(u, (lo, hi)), lo, hi);
+        let c = kind.colour(MapScale::Paper, kind.bar_value(u, (lo, hi)), lo, hi);
         let y1 = top + bar_h - (i * bar_h) / steps;
         let y0 = top + bar_h - ((i + 1) * bar_h) / steps;
         root.draw(&Rectangle::new([(x, y0), (x + 14, y1)], rgb(c).filled()))

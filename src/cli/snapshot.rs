@@ -9,6 +9,7 @@ use clap::builder::PossibleValuesParser;
 use super::CliError;
 use super::args::{self, Setting, apply};
 use crate::app::lesson::STEPS;
+use crate::map_scale::MapScale;
 use crate::snapshot::{Backend, MAX_TIME, Shot, View, render};
 use grainbox_core::Scene;
 
@@ -49,6 +50,9 @@ pub struct SnapshotArgs {
     /// `--set` on top (`--scene` is then ignored).
     #[arg(long, value_name = "K")]
     pub lesson: Option<usize>,
+    /// Colour scale of the density and temperature maps: paper, viridis or cividis.
+    #[arg(long, default_value = "paper", value_parser = PossibleValuesParser::new(["paper", "viridis", "cividis"]))]
+    pub scale: String,
     /// Output file (.png).
     #[arg(long)]
     pub out: PathBuf,
@@ -91,6 +95,8 @@ pub fn shot(args: &SnapshotArgs) -> Result<Shot, CliError> {
     };
     shot.params = apply(shot.params, &args.sets)?;
     shot.present = args.present;
+    shot.scale = MapScale::from_name(&args.scale)
+        .ok_or_else(|| bad("--scale", format!("unknown scale '{}'", args.scale)))?;
     shot.seed = args.seed;
     shot.time = args.time;
     if let Some(size) = args.size {

@@ -78,10 +78,14 @@ fn the_stderr_toggle_switches_what_the_maps_show() {
             .filter(|&k| kind.value(f, k).is_finite())
             .count();
         assert!(shown > 10, "{kind:?}: {shown} cells with an error");
-        let image = crate::app::maps::map_image(f, kind);
+        let image = crate::app::maps::map_image(f, kind, crate::map_scale::MapScale::Paper);
         assert_ne!(
             image,
-            crate::app::maps::map_image(f, kind.with_error(false))
+            crate::app::maps::map_image(
+                f,
+                kind.with_error(false),
+                crate::map_scale::MapScale::Paper
+            )
         );
     }
     assert!(crate::app::url::query_from_settings(&s.settings).contains("stderr=1"));

@@ -16,6 +16,7 @@ use crate::app::maps::{MapKind, map_image};
 use crate::app::state::{FieldSettings, Settings};
 use crate::app::world::World;
 use crate::cli::args;
+use crate::map_scale::MapScale;
 use grainbox_core::scenes;
 
 /// Flags of `grainbox bench frame`.
@@ -154,8 +155,8 @@ fn breakdown() -> Result<(), CliError> {
         crate::app::disks::disk_mesh(&w.sim, &t, false);
     });
     time("map image (both)", 20, &mut || {
-        map_image(&snap.fields, MapKind::Density);
-        map_image(&snap.fields, MapKind::Temperature);
+        map_image(&snap.fields, MapKind::Density, MapScale::Paper);
+        map_image(&snap.fields, MapKind::Temperature, MapScale::Paper);
     });
     let mut contours = Vec::new();
     time("ψ contours (once per snapshot)", 5, &mut || {
