@@ -9,6 +9,7 @@
 //!   initial state and follows the controls ([`url`]).
 
 pub mod accuracy;
+pub mod announce;
 pub mod budget;
 pub mod disks;
 pub mod export;
@@ -60,6 +61,8 @@ pub struct GrainboxApp {
     clock: Instant,
     /// In presentation mode: whether the full panel is open beside the strip.
     panel_open: bool,
+    /// The texts last put on the page for screen readers: (live region, panel summary).
+    announced: (String, String),
 }
 
 impl GrainboxApp {
@@ -115,6 +118,7 @@ impl GrainboxApp {
             follower: url::UrlFollower::default(),
             clock: Instant::now(),
             panel_open: false,
+            announced: (String::new(), String::new()),
         }
     }
 
@@ -227,6 +231,7 @@ impl GrainboxApp {
         session.view_rect = Some([r.min.x, r.min.y, r.max.x, r.max.y]);
 
         self.exports(&ctx, &mut session, actions);
+        self.announce(&session);
         let query = url::query_from_settings(&session.settings);
         if let Some(q) = self
             .follower
@@ -253,6 +258,22 @@ impl GrainboxApp {
 }
 
 impl GrainboxApp {
+    /// Puts what the view shows and the panel's values on the page for screen readers,
+    /// when they changed ([`announce`]; only the web build has a page).
+    fn announce(&mut self, session: &Session) {
+        let live = announce::live_text(session);
+        let summary = announce::panel_summary(session);
+        let changed = (live != self.announced.0, summary != self.announced.1);
+        #[cfg(target_arch = "wasm32")]
+        web::announce(
+            changed.0.then_some(live.as_str()),
+            changed.1.then_some(summary.as_str()),
+        );
+        if changed.0 || changed.1 {
+            self.announced = (live, summary);
+        }
+    }
+
     /// Whether the URL still has to catch up with `query`.
     fn follower_pending(&self, query: &str) -> bool {
         self.follower.written() != Some(query)

@@ -55,9 +55,16 @@ pub fn class_readouts(w: &World) -> Vec<String> {
 
 /// The parameter changed last, as "wall restitution α_w = 0.75".
 pub fn last_change(session: &Session) -> Option<String> {
-    let key = session.last_change?;
+    param_text(&session.settings.params, session.last_change?)
+}
+
+/// `key`'s value in `params` with its label and unit: "frequency f = 45 Hz".
+pub fn param_text(
+    params: &grainbox_core::SimParams,
+    key: grainbox_core::ParamKey,
+) -> Option<String> {
     let spec = key.spec();
-    let v = session.settings.params.resolved(key)?;
+    let v = params.resolved(key)?;
     let unit = if spec.unit.is_empty() {
         String::new()
     } else {

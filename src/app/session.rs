@@ -622,6 +622,10 @@ impl Session {
         };
         let mut status = world(&self.a);
         if let Some(map) = status.as_object_mut() {
+            map.insert(
+                "announce".into(),
+                serde_json::json!(super::announce::live_text(self)),
+            );
             map.insert("fps".into(), serde_json::json!(self.rates.fps));
             map.insert(
                 "events_per_s".into(),

@@ -1,5 +1,6 @@
-//! Browser glue (wasm32 only): the page's query string, `history.replaceState`, and
-//! downloads of exported files.
+//! Browser glue (wasm32 only): the page's query string, `history.replaceState`,
+//! downloads of exported files, and the hidden text a screen reader reads
+//! ([`announce`]).
 
 use egui::ColorImage;
 use wasm_bindgen::{JsCast as _, JsValue};
@@ -90,4 +91,43 @@ pub fn save_png(name: &str, image: &ColorImage) -> Result<String, String> {
         .map_err(|e| format!("{e:?}"))?;
     download(name, &url)?;
     Ok(format!("downloading {name}"))
+}
+
+/// Id of the hidden live region that says what the view shows.
+pub const LIVE_ID: &str = "grainbox-live";
+/// Id of the hidden text summary of the panel's values.
+pub const SUMMARY_ID: &str = "grainbox-summary";
+
+/// The hidden element `id`, made on first use: off screen but read by screen readers;
+/// `live`: a polite ARIA live region (role status), read out whenever it changes.
+fn hidden_element(id: &str, live: bool) -> Option<web_sys::Element> {
+    let document = web_sys::window()?.document()?;
+    if let Some(e) = document.get_element_by_id(id) {
+        return Some(e);
+    }
+    let e = document.create_element("div").ok()?;
+    e.set_id(id);
+    let style = "position:absolute;left:-10000px;top:auto;width:1px;height:1px;overflow:hidden";
+    e.set_attribute("style", style).ok()?;
+    if live {
+        e.set_attribute("role", "status").ok()?;
+        e.set_attribute("aria-live", "polite").ok()?;
+        e.set_attribute("aria-atomic", "true").ok()?;
+    } else {
+        e.set_attribute("aria-label", "the controls' values").ok()?;
+    }
+    document.body()?.append_child(&e).ok()?;
+    Some(e)
+}
+
+/// Sets the live region's text to `live` and the summary's to `summary` (the caller
+/// passes only texts that changed: every change of the live region is read out).
+pub fn announce(live: Option<&str>, summary: Option<&str>) {
+    for (id, text, is_live) in [(LIVE_ID, live, true), (SUMMARY_ID, summary, false)] {
+        if let Some(text) = text
+            && let Some(e) = hidden_element(id, is_live)
+        {
+            e.set_text_content(Some(text));
+        }
+    }
 }
