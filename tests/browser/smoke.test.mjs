@@ -1,7 +1,8 @@
 // Test of the web build on the real page: the app starts in headless Chromium, once on
 // WebGL2 and once on WebGPU (both on SwiftShader, a software GPU); the opened experiment
 // settles, averages and converges to two rolls going down along the walls, drawn inside
-// the simulation view; α_w = 1 kills the convection; it logs no error; and in a browser
+// the simulation view, and says so in a hidden ARIA live region; α_w = 1 kills the
+// convection; it logs no error; and in a browser
 // with neither WebGPU nor WebGL2 it says so on the page instead of spinning forever.
 //
 //   node --test tests/browser/smoke.test.mjs       (scripts/test runs it after trunk build)
@@ -52,6 +53,31 @@ const RUNS = [
   { name: 'webgl2', flags: WEBGL2_FLAGS, backend: 'gl' },
   { name: 'webgpu', flags: WEBGPU_FLAGS, backend: 'webgpu' },
 ];
+
+/** The hidden live region and panel summary (src/app/web.rs) with status().announce, read
+ *  in one evaluation, once the region has caught up with status() (it is written at the
+ *  end of a frame; status() may be read between a change and that frame). */
+async function liveRegion(app, timeout = 5_000) {
+  const read = () =>
+    app.page.evaluate(() => {
+      const live = document.getElementById('grainbox-live');
+      const summary = document.getElementById('grainbox-summary');
+      return {
+        text: live?.textContent ?? null,
+        role: live?.getAttribute('role') ?? null,
+        live: live?.getAttribute('aria-live') ?? null,
+        summary: summary?.textContent ?? null,
+        announce: JSON.parse(window.grainbox.status()).announce,
+      };
+    });
+  const end = Date.now() + timeout;
+  let r = await read();
+  while (r.text !== r.announce && Date.now() < end) {
+    await new Promise((done) => setTimeout(done, 100));
+    r = await read();
+  }
+  return r;
+}
 
 let server;
 
@@ -119,6 +145,19 @@ for (const run of RUNS) {
       convecting = f.intensity;
     });
 
+    // The canvas says nothing to a screen reader: a hidden live region (src/app/web.rs,
+    // announce) says in words what the view shows, the same text as status().announce.
+    test('the hidden live region says what the view shows, as status() does', async (t) => {
+      if (!app) return t.skip('the app did not start');
+      const region = await liveRegion(app);
+      console.log(`# ${run.name}: live region ${JSON.stringify(region)}`);
+      assert.equal(region.role, 'status');
+      assert.equal(region.live, 'polite');
+      assert.equal(region.text, region.announce, 'the region follows status().announce');
+      assert.match(region.text, /^two convection rolls; the gas sinks along both walls; intensity \d+ ± \d+ mm\/s$/);
+      assert.match(region.summary, /scene experiment; running; disks N = 1000;/);
+    });
+
     test('draws the converged picture inside the simulation view', async (t) => {
       if (!app) return t.skip('the app did not start');
       const png = await app.canvasScreenshot();
@@ -158,6 +197,9 @@ for (const run of RUNS) {
         assert.deepEqual(status.phases.map((p) => p.phase), ['settling', 'averaging', 'converged']);
         assert.equal(f.cells, 0, 'no rolls');
         assert.notEqual(f.picture_ready, 'flow', 'not called a flow');
+        const region = await liveRegion(app);
+        assert.equal(region.text, region.announce, 'the live region follows status()');
+        assert.equal(region.text, 'no convection');
         assert.ok(
           f.intensity < 0.5 * convecting,
           `intensity ${f.intensity} ± ${f.intensity_err} mm/s, convecting ${convecting} mm/s`,
