@@ -149,6 +149,23 @@ fn view_temperature_cividis() {
     check("view_temperature_cividis", &s);
 }
 
+/// A phone in portrait (390 × 844): the panel is a closed drawer, the view fills the
+/// screen under a slim bar.
+#[test]
+fn phone_portrait_390x844() {
+    let mut s = shot("experiment", View::App);
+    s.size = [390, 844];
+    check("phone_portrait_390x844", &s);
+}
+
+/// A phone in landscape (844 × 390).
+#[test]
+fn phone_landscape_844x390() {
+    let mut s = shot("experiment", View::App);
+    s.size = [844, 390];
+    check("phone_landscape_844x390", &s);
+}
+
 /// Presentation mode on a classroom projector (1024 × 768) during the lesson's second
 /// step: the panel folded into its strip, the large readouts, the lesson bar.
 #[test]

@@ -11,6 +11,7 @@
 pub mod accuracy;
 pub mod announce;
 pub mod budget;
+pub mod compact;
 pub mod disks;
 pub mod export;
 pub mod flow;
@@ -41,6 +42,8 @@ pub mod world;
 #[cfg(test)]
 mod classroom_tests;
 #[cfg(test)]
+mod small_screen_tests;
+#[cfg(test)]
 mod tests;
 
 use std::cell::RefCell;
@@ -59,7 +62,8 @@ pub struct GrainboxApp {
     shot: Option<export::PendingShot>,
     follower: url::UrlFollower,
     clock: Instant,
-    /// In presentation mode: whether the full panel is open beside the strip.
+    /// In presentation mode or on a compact screen: whether the full panel is open
+    /// beside the strip or as the drawer.
     panel_open: bool,
     /// The texts last put on the page for screen readers: (live region, panel summary).
     announced: (String, String),
@@ -197,8 +201,14 @@ impl GrainboxApp {
         session.frame(&move || clock.elapsed().as_secs_f64());
 
         let present = session.settings.present;
+        let compact = !present && compact::is_compact(ui.max_rect().size());
         let mut actions = panel::PanelActions::default();
-        if present {
+        if compact {
+            compact::touch_style(ui.style_mut());
+            egui::Panel::top("readouts").show(ui, |ui| {
+                compact::bar(ui, &mut session, &mut self.panel_open)
+            });
+        } else if present {
             egui::Panel::top("readouts").show(ui, |ui| present::readouts(ui, &session));
             egui::Panel::left("strip")
                 .exact_size(present::STRIP_W)
@@ -209,7 +219,13 @@ impl GrainboxApp {
         } else {
             egui::Panel::top("readouts").show(ui, |ui| readouts::show(ui, &session));
         }
-        if !present || self.panel_open {
+        if compact && self.panel_open {
+            actions = egui::Panel::left("controls")
+                .resizable(false)
+                .exact_size(compact::DRAWER_W.min(ui.max_rect().width() - 40.0))
+                .show(ui, |ui| panel::show(ui, &mut session, &mut self.ab_value))
+                .inner;
+        } else if !compact && (!present || self.panel_open) {
             actions = egui::Panel::left("controls")
                 .resizable(true)
                 .default_size(310.0)
@@ -220,7 +236,7 @@ impl GrainboxApp {
             egui::Panel::bottom("lesson")
                 .show(ui, |ui| lesson_bar::show(ui, &mut session, present));
         }
-        if session.settings.fields.plots && !present {
+        if session.settings.fields.plots && !present && !compact {
             egui::Panel::bottom("plots")
                 .resizable(true)
                 .default_size(200.0)
