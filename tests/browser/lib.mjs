@@ -125,8 +125,10 @@ export async function launchChromium(flags) {
  *   `graphicsInfo`);
  * - `status()`: `window.grainbox.status()` if the app provides it, else null.
  */
-export async function loadApp(browser, url, { timeout = START_TIMEOUT_MS, viewport } = {}) {
+export async function loadApp(browser, url, { timeout = START_TIMEOUT_MS, viewport, beforeGoto } = {}) {
   const page = await browser.newPage({ viewport: viewport ?? { width: 1024, height: 768 } });
+  // E.g. CPU throttling, which must be on before the page starts loading.
+  if (beforeGoto) await beforeGoto(page);
   const consoleMessages = [];
   const pageErrors = [];
   page.on('console', (msg) => consoleMessages.push({ type: msg.type(), text: msg.text() }));

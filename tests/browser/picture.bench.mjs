@@ -3,7 +3,13 @@
 //
 //   target/release/grainbox bench picture --out target/bench-picture   # references first
 //   trunk build --release                                              # dist/
-//   node tests/browser/picture.bench.mjs target/bench-picture [webgl2|webgpu]
+//   node tests/browser/picture.bench.mjs target/bench-picture [webgl2|webgpu] [--throttle N]
+//
+// --throttle N slows the page's CPU N times (Chrome DevTools Protocol
+// Emulation.setCPUThrottlingRate, set before each navigation): N = 4 stands for a
+// classroom Chromebook. The table then also says how long the picture took after the
+// hook (window.grainbox) appeared, which the issue's targets are about (rolls ≤ 3 s after
+// the hook, a change ≤ 5 s).
 //
 // For each case of the native table it opens the page afresh. "Opening" is timed from
 // the navigation's start; a change is made once the opening picture is ready (phase
@@ -22,8 +28,33 @@ import { fileURLToPath } from 'node:url';
 import { WEBGL2_FLAGS, WEBGPU_FLAGS, grainboxStatus, launchChromium, openApp, serveDir } from './lib.mjs';
 
 const REPO = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
-const DIR = resolve(process.argv[2] ?? join(REPO, 'target', 'bench-picture'));
-const FLAGS = process.argv[3] === 'webgpu' ? WEBGPU_FLAGS : WEBGL2_FLAGS;
+/** `--throttle N` (or `--throttle=N`) out of the arguments, and the positional rest. */
+function parseArgs(argv) {
+  const rest = [];
+  let throttle = 1;
+  for (let i = 0; i < argv.length; i++) {
+    const m = /^--throttle(?:=(.*))?$/.exec(argv[i]);
+    if (!m) {
+      rest.push(argv[i]);
+      continue;
+    }
+    const value = m[1] ?? argv[++i];
+    throttle = Number(value);
+    if (!(throttle >= 1)) throw new Error(`--throttle ${value}: a number ≥ 1 (1 = no throttling)`);
+  }
+  return { rest, throttle };
+}
+const ARGS = parseArgs(process.argv.slice(2));
+const DIR = resolve(ARGS.rest[0] ?? join(REPO, 'target', 'bench-picture'));
+const FLAGS = ARGS.rest[1] === 'webgpu' ? WEBGPU_FLAGS : WEBGL2_FLAGS;
+const THROTTLE = ARGS.throttle;
+
+/** Slows the page's CPU THROTTLE times before it loads (nothing when THROTTLE is 1). */
+async function throttle(page) {
+  if (THROTTLE === 1) return;
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Emulation.setCPUThrottlingRate', { rate: THROTTLE });
+}
 const DIST = resolve(process.env.GRAINBOX_DIST ?? join(REPO, 'dist'));
 const POLL_MS = 50;
 const TIMEOUT_MS = 60_000;
@@ -64,7 +95,7 @@ try {
   for (const c of CASES) {
     const reference = readFileSync(join(DIR, `reference-${c.ref}.json`), 'utf8');
     const t0 = Date.now();
-    const app = await openApp(browser, `${server.url}?scene=experiment${c.query}`);
+    const app = await openApp(browser, `${server.url}?scene=experiment${c.query}`, { beforeGoto: throttle });
     const page = app.page;
     await page.waitForFunction(() => window.grainbox !== undefined);
     const loaded = Date.now() - t0;
@@ -81,16 +112,19 @@ try {
     const got = await until(page, start, (s) => reached(s, c.criterion));
     const conv = await until(page, start, (s) => s.phase === 'converged');
     const fps = got.status?.fps ?? NaN;
-    rows.push({ ...c, loaded, picture: got.ms, converged: conv.ms, fps, app: conv.status?.time_to_picture });
+    // The opening's picture after the hook appeared (a change is timed from its call).
+    const afterHook = got.ms === null ? null : c.change ? got.ms : got.ms - loaded;
+    rows.push({ ...c, loaded, picture: got.ms, afterHook, converged: conv.ms, fps, app: conv.status?.time_to_picture });
     console.log(
       `${c.name.padEnd(22)} picture ${got.ms === null ? '–' : (got.ms / 1000).toFixed(2)} s` +
+        ` (${afterHook === null ? '–' : (afterHook / 1000).toFixed(2)} s after the hook or the change)` +
         `  (page loaded in ${(loaded / 1000).toFixed(2)} s; app converged after ` +
         `${conv.ms === null ? '–' : (conv.ms / 1000).toFixed(2)} s; ${fps.toFixed(1)} fps)`,
     );
     await page.close();
   }
   // The core's top speed in the page.
-  const app = await openApp(browser, `${server.url}?scene=experiment`);
+  const app = await openApp(browser, `${server.url}?scene=experiment`, { beforeGoto: throttle });
   await until(app.page, Date.now(), (s) => s.phase === 'converged');
   const speed = JSON.parse(await app.page.evaluate(() => window.grainbox.bench(3)));
   let native = null;
@@ -103,11 +137,16 @@ try {
       (native ? `; native ${(native.events_per_s / 1e6).toFixed(2)} M events/s: wasm/native = ` +
         `${(speed.events_per_s / native.events_per_s).toFixed(2)}` : ''),
   );
-  const csv = ['case,picture_s,converged_s,page_load_s,fps']
-    .concat(rows.map((r) => [r.name, r.picture / 1000, r.converged / 1000, r.loaded / 1000, r.fps.toFixed(1)].join(',')))
-    .concat([`core_speed_events_per_s,${speed.events_per_s},,,`])
+  const csv = ['case,picture_s,after_hook_s,converged_s,page_load_s,fps,cpu_throttle']
+    .concat(
+      rows.map((r) =>
+        [r.name, r.picture / 1000, r.afterHook / 1000, r.converged / 1000, r.loaded / 1000, r.fps.toFixed(1), THROTTLE].join(','),
+      ),
+    )
+    .concat([`core_speed_events_per_s,${speed.events_per_s},,,,,${THROTTLE}`])
     .join('\n');
-  writeFileSync(join(DIR, 'picture-browser.csv'), csv + '\n');
+  const name = THROTTLE === 1 ? 'picture-browser.csv' : `picture-browser-throttle-${THROTTLE}.csv`;
+  writeFileSync(join(DIR, name), csv + '\n');
 } finally {
   await browser.close();
   await server.close();
