@@ -152,3 +152,47 @@ fn every_classroom_text_can_be_drawn_with_the_apps_font() {
         out.textures_delta.clear();
     }
 }
+
+#[test]
+fn a_tap_pins_the_probe_where_no_pointer_hovers() {
+    let mut h = harness("", small_paused());
+    h.state()
+        .session()
+        .run_until_picture(100.0)
+        .expect("no stall");
+    h.run_steps(2);
+    let view = h.state().view.rect;
+    let cell = egui::pos2(view.center().x, view.bottom() - 20.0);
+    h.hover_at(cell);
+    h.run_steps(1);
+    h.event(egui::Event::PointerButton {
+        pos: cell,
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: Modifiers::NONE,
+    });
+    h.event(egui::Event::PointerButton {
+        pos: cell,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: Modifiers::NONE,
+    });
+    // The finger lifts: no pointer any more.
+    h.event(egui::Event::PointerGone);
+    h.run_steps(3);
+    h.get_by_label_contains("density ν = 0.");
+    // A second tap on the same spot unpins it.
+    h.hover_at(cell);
+    h.run_steps(1);
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos: cell,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: Modifiers::NONE,
+        });
+    }
+    h.event(egui::Event::PointerGone);
+    h.run_steps(3);
+    assert!(h.query_by_label_contains("density ν = ").is_none());
+}

@@ -1,8 +1,8 @@
-//! The probe: hovering (or touching) a cell of the view shows what was measured there,
-//! ν, T and u with their standard errors and the number of disk-samples behind them, in
-//! a tooltip at the pointer, and outlines the cell.
+//! The probe: hovering a cell of the view, or tapping it (the probe stays there until
+//! the next tap), shows what was measured there, ν, T and u with their standard errors
+//! and the number of disk-samples behind them, in a tooltip, and outlines the cell.
 
-use egui::{Color32, Id, Painter, PopupAnchor, Stroke, StrokeKind, Tooltip, Ui};
+use egui::{Color32, Id, Painter, PopupAnchor, Pos2, Stroke, StrokeKind, Tooltip, Ui};
 
 use super::transform::BoxTransform;
 use grainbox_measure::fields::{Fields, MIN_SAMPLES};
@@ -67,13 +67,10 @@ pub fn describe(f: &Fields, c: usize) -> Vec<String> {
     lines
 }
 
-/// When the pointer is over `shown` (the pane's box on screen): outlines the cell under
-/// it and shows its [`describe`] text at the pointer. `id` names the pane.
-pub fn show(ui: &Ui, painter: &Painter, f: &Fields, t: &BoxTransform, shown: egui::Rect, id: Id) {
-    let Some(pos) = ui.ctx().pointer_hover_pos().filter(|p| shown.contains(*p)) else {
-        return;
-    };
-    let (x, y) = t.to_world(pos);
+/// Outlines the cell of `f` (drawn with `t`) under the screen point `at` and shows its
+/// [`describe`] text there. `id` names the pane.
+pub fn show(ui: &Ui, painter: &Painter, (f, t): (&Fields, &BoxTransform), at: Pos2, id: Id) {
+    let (x, y) = t.to_world(at);
     let Some(c) = cell_at(f, x, y) else {
         return;
     };
@@ -87,7 +84,13 @@ pub fn show(ui: &Ui, painter: &Painter, f: &Fields, t: &BoxTransform, shown: egu
         StrokeKind::Middle,
     );
     let lines = describe(f, c);
-    Tooltip::always_open(ui.ctx().clone(), ui.layer_id(), id, PopupAnchor::Pointer).show(|ui| {
+    Tooltip::always_open(
+        ui.ctx().clone(),
+        ui.layer_id(),
+        id,
+        PopupAnchor::Position(at),
+    )
+    .show(|ui| {
         for line in lines {
             ui.label(line);
         }

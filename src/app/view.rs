@@ -101,6 +101,9 @@ pub struct ViewCache {
     /// The height the view is cut at, mm (None: the whole box), and the box (lx, ly) it
     /// was found for.
     pub top: Option<(f64, (f64, f64))>,
+    /// Where the probe was pinned by a tap or click (it shows there when nothing hovers:
+    /// a finger leaves no hover), screen point.
+    pub pinned: Option<egui::Pos2>,
 }
 
 impl Default for ViewCache {
@@ -111,6 +114,7 @@ impl Default for ViewCache {
             rect: Rect::NOTHING,
             drawn: Vec::new(),
             top: None,
+            pinned: None,
         }
     }
 }
@@ -157,7 +161,14 @@ pub fn cut_height(session: &Session, cache: &mut ViewCache) -> Option<f64> {
 /// Draws the view into the rest of `ui`.
 pub fn show(ui: &mut Ui, session: &Session, cache: &mut ViewCache) {
     let rect = ui.available_rect_before_wrap();
-    ui.allocate_rect(rect, egui::Sense::hover());
+    let response = ui.allocate_rect(rect, egui::Sense::click());
+    if response.clicked() {
+        // A tap pins the probe there; a second tap on the same spot unpins it.
+        let at = response.interact_pointer_pos();
+        let same = matches!((at, cache.pinned), (Some(a), Some(b)) if a.distance(b) < 4.0);
+        cache.pinned = if same { None } else { at };
+    }
+    let probe_at = response.hover_pos().or(cache.pinned);
     cache.rect = rect;
     cache.drawn.clear();
     let s = &session.settings;
@@ -203,6 +214,7 @@ pub fn show(ui: &mut Ui, session: &Session, cache: &mut ViewCache) {
                     1.0
                 },
                 scale: s.scale,
+                probe_at,
             };
             draw_pane(ui, &job, cache);
             k += 1;
@@ -247,6 +259,8 @@ struct PaneJob<'a> {
     text: f32,
     /// The value maps' colour scale.
     scale: MapScale,
+    /// Where the probe looks (the pointer, or where a tap pinned it), screen point.
+    probe_at: Option<egui::Pos2>,
 }
 
 fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
@@ -262,6 +276,7 @@ fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
         top,
         text,
         scale,
+        probe_at,
     } = *job;
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 4.0, Color32::from_gray(14));
@@ -353,7 +368,9 @@ fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
         && (pane.layers.cells || !maps.is_empty())
     {
         let id = ui.scope_id().with(("probe", world_index, pane.title));
-        super::probe::show(ui, &inside, &snap.fields, &t, shown, id);
+        if let Some(at) = probe_at.filter(|p| shown.contains(*p)) {
+            super::probe::show(ui, &inside, (&snap.fields, &t), at, id);
+        }
     }
     let phase = phase_note(world);
     if !phase.is_empty() {
