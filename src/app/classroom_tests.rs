@@ -111,17 +111,43 @@ fn the_tracers_checkbox_turns_them_off_and_on_again() {
     assert_eq!(h.state().session().a.tracers.count(), 8);
 }
 
-#[test]
-fn hovering_a_cell_of_the_view_shows_its_values_with_their_errors() {
+/// A small paused app with its picture ready, and a screen point low in the middle of
+/// its view (inside the gas).
+fn with_picture() -> (
+    egui_kittest::Harness<'static, super::GrainboxApp>,
+    egui::Pos2,
+) {
     let mut h = harness("", small_paused());
     h.state()
         .session()
         .run_until_picture(100.0)
         .expect("no stall");
     h.run_steps(2);
-    assert!(h.query_by_label_contains("density ν = ").is_none());
     let view = h.state().view.rect;
-    h.hover_at(egui::pos2(view.center().x, view.bottom() - 20.0));
+    (h, egui::pos2(view.center().x, view.bottom() - 20.0))
+}
+
+/// A click (or tap) at `at`, then the pointer leaves, as a finger does.
+fn tap(h: &mut egui_kittest::Harness<'static, super::GrainboxApp>, at: egui::Pos2) {
+    h.hover_at(at);
+    h.run_steps(1);
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: Modifiers::NONE,
+        });
+    }
+    h.event(egui::Event::PointerGone);
+    h.run_steps(3);
+}
+
+#[test]
+fn hovering_a_cell_of_the_view_shows_its_values_with_their_errors() {
+    let (mut h, cell) = with_picture();
+    assert!(h.query_by_label_contains("density ν = ").is_none());
+    h.hover_at(cell);
     h.run_steps(2);
     h.get_by_label_contains("density ν = 0.");
     h.get_by_label_contains("temperature T = ");
@@ -155,44 +181,10 @@ fn every_classroom_text_can_be_drawn_with_the_apps_font() {
 
 #[test]
 fn a_tap_pins_the_probe_where_no_pointer_hovers() {
-    let mut h = harness("", small_paused());
-    h.state()
-        .session()
-        .run_until_picture(100.0)
-        .expect("no stall");
-    h.run_steps(2);
-    let view = h.state().view.rect;
-    let cell = egui::pos2(view.center().x, view.bottom() - 20.0);
-    h.hover_at(cell);
-    h.run_steps(1);
-    h.event(egui::Event::PointerButton {
-        pos: cell,
-        button: egui::PointerButton::Primary,
-        pressed: true,
-        modifiers: Modifiers::NONE,
-    });
-    h.event(egui::Event::PointerButton {
-        pos: cell,
-        button: egui::PointerButton::Primary,
-        pressed: false,
-        modifiers: Modifiers::NONE,
-    });
-    // The finger lifts: no pointer any more.
-    h.event(egui::Event::PointerGone);
-    h.run_steps(3);
+    let (mut h, cell) = with_picture();
+    tap(&mut h, cell);
     h.get_by_label_contains("density ν = 0.");
     // A second tap on the same spot unpins it.
-    h.hover_at(cell);
-    h.run_steps(1);
-    for pressed in [true, false] {
-        h.event(egui::Event::PointerButton {
-            pos: cell,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers: Modifiers::NONE,
-        });
-    }
-    h.event(egui::Event::PointerGone);
-    h.run_steps(3);
+    tap(&mut h, cell);
     assert!(h.query_by_label_contains("density ν = ").is_none());
 }
