@@ -2,7 +2,9 @@
 //! words, for a hidden ARIA live region that is updated when it changes ("settling",
 //! "two convection rolls; the gas sinks along both walls; intensity 27 ± 1 mm/s", "no
 //! convection"), and a text summary of the panel's values. Both are plain functions of
-//! the session (tested natively); `web::announce` puts them on the page.
+//! the session (tested natively); `web::announce` puts them on the page. A live region
+//! is read out at every change, so [`Announcer`] changes it only when what it says
+//! changes, not when the intensity's last digit does.
 
 use super::measure::Phase;
 use super::present::param_text;
@@ -86,6 +88,32 @@ pub fn live_text(session: &Session) -> String {
     }
 }
 
+/// The part of a live text that decides whether it is read out again: all but the
+/// intensity, which keeps moving by a unit or so while the maps average.
+fn gist(text: &str) -> &str {
+    text.split("; intensity ").next().unwrap_or(text)
+}
+
+/// Decides when the live region changes: when the gist of [`live_text`] does (the
+/// phase, the rolls, where the gas goes), or B appears or goes; the intensity shown is
+/// the one of that moment.
+#[derive(Clone, Debug, Default)]
+pub struct Announcer {
+    said: Option<String>,
+}
+
+impl Announcer {
+    /// The new text for the live region, when it is to change (else `None`).
+    pub fn update(&mut self, session: &Session) -> Option<String> {
+        let now = live_text(session);
+        if self.said.as_deref().map(gist) == Some(gist(&now)) {
+            return None;
+        }
+        self.said = Some(now.clone());
+        Some(now)
+    }
+}
+
 /// The panel's values in one text: scene, running or paused, the main parameters, the
 /// layers shown, the lesson step.
 pub fn panel_summary(session: &Session) -> String {
@@ -143,6 +171,27 @@ mod tests {
         assert_eq!(live_text(&session), "settling");
         session.run_until_picture(200.0).expect("no stall");
         assert_eq!(live_text(&session), "no convection");
+    }
+
+    #[test]
+    fn the_live_region_changes_with_the_picture_not_with_the_last_digit() {
+        let mut session = Session::new(Settings::default());
+        let mut announcer = Announcer::default();
+        assert_eq!(announcer.update(&session).as_deref(), Some("settling"));
+        assert_eq!(announcer.update(&session), None, "nothing new");
+        session.run_until_picture(200.0).expect("no stall");
+        let said = announcer.update(&session).expect("the rolls are new");
+        assert!(said.starts_with("two convection rolls"), "{said}");
+        // Averaging on moves the intensity, not what is said.
+        for _ in 0..5 {
+            let t = session.a.sim.time() + 5.0;
+            session.a.advance_to(t);
+            session.refresh_measurements(true);
+            assert_eq!(announcer.update(&session), None, "{}", live_text(&session));
+        }
+        session.set(ParamKey::AlphaW, 1.0).expect("valid");
+        assert_eq!(announcer.update(&session).as_deref(), Some("settling"));
+        assert_eq!(gist("two rolls; intensity 3 ± 1 mm/s"), "two rolls");
     }
 
     #[test]

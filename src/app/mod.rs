@@ -65,8 +65,10 @@ pub struct GrainboxApp {
     /// In presentation mode or on a compact screen: whether the full panel is open
     /// beside the strip or as the drawer.
     panel_open: bool,
-    /// The texts last put on the page for screen readers: (live region, panel summary).
-    announced: (String, String),
+    /// When the live region changes ([`announce::Announcer`]).
+    announcer: announce::Announcer,
+    /// The panel summary last put on the page for screen readers.
+    summary: String,
 }
 
 impl GrainboxApp {
@@ -122,7 +124,8 @@ impl GrainboxApp {
             follower: url::UrlFollower::default(),
             clock: Instant::now(),
             panel_open: false,
-            announced: (String::new(), String::new()),
+            announcer: announce::Announcer::default(),
+            summary: String::new(),
         }
     }
 
@@ -247,7 +250,7 @@ impl GrainboxApp {
         session.view_rect = Some([r.min.x, r.min.y, r.max.x, r.max.y]);
 
         self.exports(&ctx, &mut session, actions);
-        self.announce(&session);
+        self.announce(&mut session);
         let query = url::query_from_settings(&session.settings);
         if let Some(q) = self
             .follower
@@ -276,17 +279,17 @@ impl GrainboxApp {
 impl GrainboxApp {
     /// Puts what the view shows and the panel's values on the page for screen readers,
     /// when they changed ([`announce`]; only the web build has a page).
-    fn announce(&mut self, session: &Session) {
-        let live = announce::live_text(session);
+    fn announce(&mut self, session: &mut Session) {
+        let live = self.announcer.update(session);
+        if let Some(text) = &live {
+            session.announced.clone_from(text);
+        }
         let summary = announce::panel_summary(session);
-        let changed = (live != self.announced.0, summary != self.announced.1);
+        let new_summary = (summary != self.summary).then_some(summary);
         #[cfg(target_arch = "wasm32")]
-        web::announce(
-            changed.0.then_some(live.as_str()),
-            changed.1.then_some(summary.as_str()),
-        );
-        if changed.0 || changed.1 {
-            self.announced = (live, summary);
+        web::announce(live.as_deref(), new_summary.as_deref());
+        if let Some(summary) = new_summary {
+            self.summary = summary;
         }
     }
 

@@ -111,6 +111,8 @@ pub struct Session {
     /// Screen rectangle of the simulation view, points (min x, min y, max x, max y); set
     /// by the app each frame, for `status()` (the browser test screenshots it).
     pub view_rect: Option<[f32; 4]>,
+    /// What the page's live region says ([`super::announce::Announcer`]), for `status()`.
+    pub announced: String,
     stepper: Stepper,
     last_frame: Option<f64>,
     window: RateWindow,
@@ -161,6 +163,7 @@ impl Session {
             hide_wall_clock: false,
             graphics: None,
             view_rect: None,
+            announced: String::new(),
             reference: None,
             stepper: Stepper::default(),
             last_frame: None,
@@ -622,10 +625,7 @@ impl Session {
         };
         let mut status = world(&self.a);
         if let Some(map) = status.as_object_mut() {
-            map.insert(
-                "announce".into(),
-                serde_json::json!(super::announce::live_text(self)),
-            );
+            map.insert("announce".into(), serde_json::json!(self.announced));
             map.insert("fps".into(), serde_json::json!(self.rates.fps));
             map.insert(
                 "events_per_s".into(),
