@@ -319,3 +319,34 @@ ensure_node_modules() {
     note "installing npm packages into ${dir#"$REPO_ROOT"/}/node_modules (npm ci: $what; no browser download; ~5 s)"
     (cd "$dir" && npm ci --no-audit --no-fund)
 }
+
+# --- Snakemake ------------------------------------------------------------------------------
+
+# The Snakemake that runs workflow/Snakefile in scripts/test: from PyPI, pinned, into a
+# virtual environment of its own outside the repository (it outlives `cargo clean`), once.
+# Snakemake 9 needs Python 3.11 or newer.
+SNAKEMAKE_VERSION="9.27.2"
+SNAKEMAKE_VENV="${XDG_CACHE_HOME:-$HOME/.cache}/grainbox/snakemake-$SNAKEMAKE_VERSION"
+
+# ensure_snakemake: $SNAKEMAKE_VENV/bin/snakemake at exactly SNAKEMAKE_VERSION.
+ensure_snakemake() {
+    local have=""
+    if [[ -x $SNAKEMAKE_VENV/bin/snakemake ]]; then
+        have=$("$SNAKEMAKE_VENV/bin/snakemake" --version 2>/dev/null || true)
+    fi
+    if [[ $have == "$SNAKEMAKE_VERSION" ]]; then
+        note "snakemake $SNAKEMAKE_VERSION present ($SNAKEMAKE_VENV)"
+        return
+    fi
+    command -v python3 >/dev/null || ensure_apt_packages python3
+    python3 -c 'import sys; sys.exit(sys.version_info < (3, 11))' ||
+        die "snakemake $SNAKEMAKE_VERSION needs Python 3.11 or newer; python3 is $(python3 --version)"
+    # Debian splits venv's pip bootstrap (ensurepip) into python3-venv.
+    python3 -c 'import ensurepip, venv' 2>/dev/null || ensure_apt_packages python3-venv
+    note "installing snakemake $SNAKEMAKE_VERSION from PyPI into $SNAKEMAKE_VENV (python3 -m venv + pip: ~1 min, once)"
+    rm -rf "$SNAKEMAKE_VENV"
+    python3 -m venv "$SNAKEMAKE_VENV"
+    "$SNAKEMAKE_VENV/bin/pip" install --quiet --disable-pip-version-check "snakemake==$SNAKEMAKE_VERSION"
+    have=$("$SNAKEMAKE_VENV/bin/snakemake" --version)
+    [[ $have == "$SNAKEMAKE_VERSION" ]] || die "snakemake --version says '$have' after installing $SNAKEMAKE_VERSION"
+}

@@ -1,6 +1,6 @@
 //! What the subcommands share: the value parsers of their flags (clap refuses a bad value
 //! with exit code 2 and a message that names the flag), the field flags of `run` and
-//! `sweep`, and the resolution of a scene, its `--set`s and a sweep member.
+//! `sweep`, and the resolution of a scene and its `--set`s.
 
 use clap::Args;
 
@@ -8,7 +8,7 @@ use super::CliError;
 pub use grainbox_core::Setting;
 use grainbox_core::params::PARAM_KEYS;
 use grainbox_core::{Scene, SimParams};
-use grainbox_measure::fields::{DEFAULT_CELL, DEFAULT_DT, FieldConfig};
+use grainbox_measure::fields::FieldConfig;
 
 /// A finite number > 0.
 pub fn positive(text: &str) -> Result<f64, String> {
@@ -42,28 +42,6 @@ pub fn scene(name: &str) -> Result<Scene, String> {
             grainbox_core::scenes::names()
         )
     })
-}
-
-/// A built-in scene with sweep members (e.g. `v0-scan`).
-pub fn sweep_scene(name: &str) -> Result<Scene, String> {
-    let s = scene(name)?;
-    if s.members.is_empty() {
-        return Err(format!(
-            "not a sweep (no members); sweep scenes: {}",
-            sweep_scenes()
-        ));
-    }
-    Ok(s)
-}
-
-/// Names of the scenes with sweep members, comma-separated.
-pub fn sweep_scenes() -> String {
-    grainbox_core::scenes::all()
-        .iter()
-        .filter(|s| !s.members.is_empty())
-        .map(|s| s.name)
-        .collect::<Vec<_>>()
-        .join(", ")
 }
 
 /// Parses one `--set KEY=VALUE` through the parameter table (the command line is an
@@ -102,50 +80,24 @@ pub fn apply(mut params: SimParams, sets: &[Setting]) -> Result<SimParams, CliEr
     Ok(params)
 }
 
-/// Member `which` (a label, or a 0-based index) of `scene`: (index, label, params).
-pub fn member(scene: &Scene, which: &str) -> Result<(usize, String, SimParams), CliError> {
-    if scene.members.is_empty() {
-        return Err(CliError::BadInput(format!(
-            "--member {which}: scene {} has no members (sweep scenes: {})",
-            scene.name,
-            sweep_scenes()
-        )));
-    }
-    let which = which.trim();
-    let found = match which.parse::<usize>() {
-        Ok(k) => scene.members.get(k).map(|m| (k, m)),
-        Err(_) => scene.members.iter().enumerate().find(|(_, m)| m.0 == which),
-    };
-    let (k, (label, p)) = found.ok_or_else(|| {
-        let labels: Vec<&str> = scene.members.iter().map(|m| m.0.as_str()).collect();
-        CliError::BadInput(format!(
-            "--member {which}: no such member of {}; use 0..{} or one of {}",
-            scene.name,
-            scene.members.len() - 1,
-            labels.join(", ")
-        ))
-    })?;
-    Ok((k, label.clone(), *p))
-}
-
 /// The field flags of `run` and `sweep`.
 #[derive(Args, Clone, Copy, Debug)]
 pub struct FieldFlags {
-    /// Size of the field cells, mm.
-    #[arg(long, value_name = "MM", default_value_t = DEFAULT_CELL, value_parser = positive)]
-    pub grid: f64,
-    /// Interval of the field snapshots, simulated s.
-    #[arg(long, value_name = "S", default_value_t = DEFAULT_DT, value_parser = positive)]
-    pub fields_dt: f64,
+    /// Size of the field cells, mm (default 10, or the sweep spec's).
+    #[arg(long, value_name = "MM", value_parser = positive)]
+    pub grid: Option<f64>,
+    /// Interval of the field snapshots, simulated s (default 0.01, or the sweep spec's).
+    #[arg(long, value_name = "S", value_parser = positive)]
+    pub fields_dt: Option<f64>,
 }
 
 impl FieldFlags {
-    /// The field sampler's configuration for these flags.
-    pub fn config(&self) -> FieldConfig {
+    /// The field sampler's configuration: `base` with the flags that were given.
+    pub fn config_or(&self, base: FieldConfig) -> FieldConfig {
         FieldConfig {
-            cell: self.grid,
-            dt: self.fields_dt,
-            ..FieldConfig::default()
+            cell: self.grid.unwrap_or(base.cell),
+            dt: self.fields_dt.unwrap_or(base.dt),
+            ..base
         }
     }
 }
@@ -166,7 +118,6 @@ mod tests {
         assert!(at_least_one("0").is_err());
         assert!(scene("experiment").is_ok());
         assert!(scene("nowhere").is_err_and(|e| e.contains("experiment")));
-        assert!(sweep_scene("experiment").is_err_and(|e| e.contains("v0-scan")));
         assert_eq!(
             setting("alpha_w=0.5"),
             Ok(Setting::new(grainbox_core::ParamKey::AlphaW, 0.5))
@@ -176,15 +127,5 @@ mod tests {
         assert!(setting("alpha_w=abc").is_err_and(|e| e.contains("not a number")));
         assert!(setting("base=wood").is_err_and(|e| e.contains("thermal, piston, elastic")));
         assert!(setting("grid=20").is_err_and(|e| e.contains("--grid 20")));
-    }
-
-    #[test]
-    fn members_by_label_or_index() {
-        let scan = scene("v0-scan").expect("a scene");
-        let (k, label, _) = member(&scan, "g=350_v0sq=100000").expect("a member");
-        assert_eq!((k, label.as_str()), (7, "g=350_v0sq=100000"));
-        assert_eq!(member(&scan, "7").expect("a member").1, label);
-        assert!(member(&scan, "99").is_err());
-        assert!(member(&scene("experiment").expect("a scene"), "0").is_err());
     }
 }

@@ -1,4 +1,5 @@
-//! The native command line: `grainbox run`, `scenes`, `bench`, `sweep`, `snapshot`.
+//! The native command line: `grainbox run`, `scenes`, `bench`, `sweep`, `merge`,
+//! `snapshot`.
 //!
 //! Errors in flags and values print a message that names the flag or key and exit with
 //! code 2.
@@ -9,11 +10,12 @@ mod canvas;
 mod fields_out;
 mod maps_png;
 mod plot;
+pub mod progress;
 mod run;
 mod samplers;
 mod scenes;
 mod snapshot;
-mod sweep;
+pub mod sweep;
 mod windows;
 
 use std::process::ExitCode;
@@ -40,8 +42,12 @@ enum Command {
     /// Measures speed (`core`), the cost of each effect (`effects`), of accuracy
     /// (`accuracy`), of the app's frames (`frame`) and accuracy presets (`presets`).
     Bench(bench::BenchArgs),
-    /// Runs every member of a sweep scene (e.g. `v0-scan`) in parallel; writes sweep.csv.
+    /// Runs the members of a sweep (built-in or a TOML spec) in parallel, each into its
+    /// own directory; writes sweep.csv. --plan lists them, --member/--chunk run a part.
     Sweep(sweep::SweepArgs),
+    /// Joins member directories of one sweep (from any machines) into sweep.csv and its
+    /// plot; says which members are missing.
+    Merge(sweep::merge::MergeArgs),
     /// Renders the app or one of its views headless to a PNG (wgpu; software GPU works).
     Snapshot(snapshot::SnapshotArgs),
 }
@@ -64,6 +70,7 @@ pub fn main() -> ExitCode {
         }
         Command::Bench(args) => bench::bench(&args),
         Command::Sweep(args) => sweep::sweep(&args),
+        Command::Merge(args) => sweep::merge::merge(&args),
         Command::Snapshot(args) => snapshot::snapshot(&args),
     };
     match result {

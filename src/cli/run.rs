@@ -12,39 +12,54 @@ use super::CliError;
 use super::args::{self, FieldFlags, Setting, apply};
 use super::fields_out::{Pair, convection_json, fields_json};
 use super::maps_png::write_pngs;
+use super::progress::{Progress, run_events_sliced, run_sliced};
 use super::samplers::RunSampler;
+use super::sweep::{builtin, spec_file};
 use super::windows::WindowSampler;
 use grainbox_core::effects::LocalKind;
-use grainbox_core::{NoSampler, Scene, Simulation};
+use grainbox_core::{NoSampler, Scene, SimParams, Simulation};
 use grainbox_measure::analysis::convection;
-use grainbox_measure::fields::FieldSampler;
+use grainbox_measure::fields::{FieldConfig, FieldSampler};
 
 /// Flags of `grainbox run`.
 #[derive(Args, Debug)]
-#[command(group(clap::ArgGroup::new("length").required(true).args(["time", "events"])))]
+#[command(group(clap::ArgGroup::new("length").args(["time", "events"])))]
 pub struct RunArgs {
     /// Built-in scene to start from (see `grainbox scenes`).
     #[arg(long, default_value = "experiment", value_parser = args::scene)]
     pub scene: Scene,
+    /// Run member --member of this sweep spec file exactly as `grainbox sweep --spec`
+    /// does: its parameters, seed, warm-up, averaging time and fields (flags given
+    /// override them).
+    #[arg(
+        long,
+        value_name = "FILE",
+        requires = "member",
+        conflicts_with = "scene"
+    )]
+    pub spec: Option<PathBuf>,
     /// Override a parameter, `key=value` (repeatable), e.g. `--set alpha_w=0.5`.
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = args::setting)]
     pub sets: Vec<Setting>,
-    /// Run one member of a sweep scene (its label or 0-based index); the member's seed
-    /// is `--seed` + index, as in `grainbox sweep`.
+    /// Run one member of a sweep (its label or 0-based index): of --spec, or of the
+    /// built-in sweep --scene; the member's seed is the base seed (--seed) + index, as in
+    /// `grainbox sweep`.
     #[arg(long, value_name = "LABEL_OR_INDEX")]
     pub member: Option<String>,
-    /// Seed of the run's random stream.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// Simulated time to measure for, s (after the warm-up).
-    #[arg(long, value_parser = args::positive)]
+    /// Seed of the run's random stream (with --member: the sweep's base seed; default 1,
+    /// or the spec's).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Simulated time to measure for, s (after the warm-up; with --spec, default the
+    /// spec's).
+    #[arg(long, value_parser = args::positive, required_unless_present_any = ["events", "spec"])]
     pub time: Option<f64>,
     /// Number of events to measure for (after the warm-up).
     #[arg(long)]
     pub events: Option<u64>,
-    /// Simulated warm-up time before measuring, s.
-    #[arg(long, default_value_t = 0.0, value_parser = args::non_negative)]
-    pub warmup: f64,
+    /// Simulated warm-up time before measuring, s (default 0; with --spec, the spec's).
+    #[arg(long, value_parser = args::non_negative)]
+    pub warmup: Option<f64>,
     /// Interval of the rows of series.csv, simulated s.
     #[arg(long, default_value_t = 0.1, value_parser = args::positive)]
     pub series_dt: f64,
@@ -64,25 +79,93 @@ pub struct RunArgs {
     pub window: Option<f64>,
 }
 
+/// What a run runs: parameters, seed, member label, warm-up, length and fields.
+struct Plan {
+    scene: String,
+    params: SimParams,
+    seed: u64,
+    member: Option<String>,
+    warmup: f64,
+    time: Option<f64>,
+    fields: FieldConfig,
+}
+
+/// The plan of `args`: a scene with its `--set`s, or a member of a sweep (a spec file or
+/// a built-in sweep), whose seed, warm-up, time and fields the flags may override.
+fn plan(args: &RunArgs) -> Result<Plan, CliError> {
+    let spec = match (&args.spec, &args.member) {
+        (Some(path), _) => Some(spec_file::read(path)?),
+        (None, Some(which)) => Some(builtin::find(args.scene.name).ok_or_else(|| {
+            CliError::BadInput(format!(
+                "--member {which}: scene {} has no members (sweep scenes: {})",
+                args.scene.name,
+                builtin::NAMES.join(", ")
+            ))
+        })?),
+        (None, None) => None,
+    };
+    let Some(mut spec) = spec else {
+        return Ok(Plan {
+            scene: args.scene.name.to_owned(),
+            params: apply(args.scene.params, &args.sets)?,
+            seed: args.seed.unwrap_or(1),
+            member: None,
+            warmup: args.warmup.unwrap_or(0.0),
+            time: args.time,
+            fields: args.fields.config_or(FieldConfig::default()),
+        });
+    };
+    let from_file = args.spec.is_some();
+    if let Some(seed) = args.seed {
+        spec.base_seed = seed;
+    }
+    let which = args.member.as_deref().unwrap_or("0");
+    let m = spec.member(which)?;
+    // A built-in sweep's member runs as `grainbox run` always did (no warm-up unless
+    // asked, --time required); a spec file's member as the spec says.
+    let (warmup, time, fields) = if from_file {
+        (spec.warmup, Some(spec.time), spec.fields)
+    } else {
+        (0.0, None, FieldConfig::default())
+    };
+    Ok(Plan {
+        scene: spec.name.clone(),
+        params: apply(m.params, &args.sets)?,
+        seed: m.seed,
+        member: Some(m.label),
+        warmup: args.warmup.unwrap_or(warmup),
+        time: args.time.or(time),
+        fields: args.fields.config_or(fields),
+    })
+}
+
 /// Runs `grainbox run`.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
-    let (params, seed, member) = match &args.member {
-        None => (apply(args.scene.params, &args.sets)?, args.seed, None),
-        Some(m) => {
-            let (k, label, p) = args::member(&args.scene, m)?;
-            (
-                apply(p, &args.sets)?,
-                args.seed.wrapping_add(k as u64),
-                Some(label),
-            )
-        }
-    };
+    let Plan {
+        scene,
+        params,
+        seed,
+        member,
+        warmup,
+        time,
+        fields: field_config,
+    } = plan(args)?;
     let mut sim = Simulation::new(params, seed).map_err(|e| CliError::BadInput(e.to_string()))?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| CliError::Io(format!("cannot create {}: {e}", args.out.display())))?;
 
-    if args.warmup > 0.0 {
-        let end = sim.advance(args.warmup);
+    let progress = match (time, args.events) {
+        (Some(t), _) => Progress::sim_time("grainbox run", warmup + t, 0),
+        (None, Some(n)) => Progress::events("grainbox run", n),
+        (None, None) => {
+            return Err(CliError::BadInput(
+                "give --time or --events (how long to measure)".into(),
+            ));
+        }
+    };
+    if warmup > 0.0 {
+        let t_end = sim.time() + warmup;
+        let end = run_sliced(&mut sim, t_end, &mut NoSampler, &progress);
         super::check_run(&sim, end)?;
     }
     sim.enable_observables();
@@ -91,10 +174,10 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let energy_initial = sim.kinetic_energy() + sim.potential_energy();
     let bin = 5.0f64.min(params.ly / 20.0);
     let mut sampler = RunSampler::new(&sim, args.series_dt, args.sample_dt, bin);
-    let mut field_sampler = FieldSampler::new(&sim, args.fields.config());
+    let mut field_sampler = FieldSampler::new(&sim, field_config);
     let mut windows = args
         .window
-        .map(|s| WindowSampler::new(&sim, args.fields.config(), s));
+        .map(|s| WindowSampler::new(&sim, field_config, s));
     let t0 = sim.time();
 
     let clock = Instant::now();
@@ -110,13 +193,14 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             a: &mut sampler,
             b: &mut fields_and_windows,
         };
-        let end = match (args.time, args.events) {
-            (Some(t), _) => sim.run(t0 + t, u64::MAX, &mut both),
-            (None, Some(n)) => sim.run(f64::INFINITY, n, &mut both),
-            (None, None) => unreachable!("clap requires --time or --events"),
+        let end = match (time, args.events) {
+            (Some(t), _) => run_sliced(&mut sim, t0 + t, &mut both, &progress),
+            (None, Some(n)) => run_events_sliced(&mut sim, n, &mut both, &progress),
+            (None, None) => unreachable!("checked above"),
         };
         super::check_run(&sim, end)?;
     }
+    progress.finish();
     let wall = clock.elapsed().as_secs_f64();
     let fields = field_sampler.fields();
     let conv = convection(&fields, sim.geometry());
@@ -137,12 +221,12 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let mut effects = sim.effects().active();
     effects.push(grainbox_core::effects::FIELD_SAMPLING);
     let mut summary = json!({
-        "scene": args.scene.name,
+        "scene": scene,
         "member": member,
         "seed": seed,
         "params": params.resolved_json(),
         "effects": effects,
-        "warmup": args.warmup,
+        "warmup": warmup,
         "sim_time": sim_time,
         "wall_time_s": wall,
         "events": {

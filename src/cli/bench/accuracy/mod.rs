@@ -531,12 +531,18 @@ pub fn bench_accuracy(args: &AccuracyArgs) -> Result<(), CliError> {
     });
     let total = jobs.len();
     let counter = std::sync::atomic::AtomicUsize::new(0);
+    // The averaging time to do (the warm-ups until relaxed are not known ahead).
+    let progress = crate::cli::progress::Progress::sim_time(
+        "grainbox bench accuracy",
+        jobs.iter().map(|(_, j)| j.time).sum(),
+        total,
+    );
     let done: Vec<Result<(Kind, Done), CliError>> = jobs
         .into_par_iter()
         .map(|(kind, job)| {
-            let d = runs::run(&job)?;
+            let d = runs::run(&job, &progress)?;
             let n = counter.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            eprintln!(
+            progress.member_done(&format!(
                 "grainbox: [{:>4.0} s] {n}/{total} {kind:?} seed {}: relaxed at {:.1} s{}, \
                  {:.0} s averaged in {:.1} s",
                 clock.elapsed().as_secs_f64(),
@@ -545,10 +551,11 @@ pub fn bench_accuracy(args: &AccuracyArgs) -> Result<(), CliError> {
                 if d.gave_up { " (gave up)" } else { "" },
                 job.time,
                 d.cost
-            );
+            ));
             Ok((kind, d))
         })
         .collect();
+    progress.finish();
     let mut results = Vec::with_capacity(done.len());
     for d in done {
         results.push(d?);

@@ -6,6 +6,7 @@
 use std::time::Instant;
 
 use super::super::CliError;
+use crate::cli::progress::{Progress, run_sliced};
 use grainbox_core::{NoSampler, Sampler, SimParams, Simulation};
 use grainbox_measure::analysis::convection;
 use grainbox_measure::fields::{FieldConfig, FieldSampler, Fields};
@@ -140,8 +141,8 @@ pub fn relax(sim: &mut Simulation) -> (f64, bool) {
     )
 }
 
-/// Runs `job`.
-pub fn run(job: &Job) -> Result<Done, CliError> {
+/// Runs `job`, reporting its averaging time to `progress`.
+pub fn run(job: &Job, progress: &Progress) -> Result<Done, CliError> {
     let mut sim =
         Simulation::new(job.params, job.seed).map_err(|e| CliError::BadInput(e.to_string()))?;
     let (settled, gave_up) = relax(&mut sim);
@@ -162,7 +163,7 @@ pub fn run(job: &Job) -> Result<Done, CliError> {
     };
     if job.timing && job.fields.is_empty() {
         let clock = Clock::start();
-        sim.run(t0 + job.time, u64::MAX, &mut NoSampler);
+        run_sliced(&mut sim, t0 + job.time, &mut NoSampler, progress);
         done.cost = clock.seconds();
         return Ok(done);
     }
@@ -176,7 +177,7 @@ pub fn run(job: &Job) -> Result<Done, CliError> {
     stops.push(job.time);
     for (k, &t) in stops.iter().enumerate() {
         let clock = Clock::start();
-        sim.run(t0 + t, u64::MAX, &mut fan);
+        run_sliced(&mut sim, t0 + t, &mut fan, progress);
         cost += clock.seconds();
         if k < job.snapshots.len() {
             if !job.timing {

@@ -1,0 +1,155 @@
+//! `grainbox sweep`: the members of a sweep spec — a built-in one (`--scene v0-scan`,
+//! `--scene width-series`) or a TOML file (`--spec F`) — in parallel, each into its own
+//! directory `OUT/LABEL/` written atomically ([`member_dir`]), then `OUT/sweep.csv` and
+//! `OUT/width_vs_v0sq.png` from those directories ([`merge`], as `grainbox merge` does).
+//! `--plan` lists the members; `--member K` and `--chunk k/n` run a part (for batch
+//! schedulers; `grainbox merge` joins the parts).
+//!
+//! Member k runs with seed `base seed + k`, so `grainbox run --spec F --member k` (or
+//! `grainbox run --scene S --member k --seed N` for a built-in sweep) repeats member k
+//! exactly.
+
+pub mod builtin;
+pub mod measure;
+pub mod member_dir;
+pub mod merge;
+pub mod plan;
+pub mod runner;
+pub mod spec;
+pub mod spec_file;
+pub mod table;
+pub mod width_plot;
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+pub use plan::Selection;
+pub use runner::run_spec;
+pub use spec::{Member, Spec};
+
+use super::CliError;
+use super::args::{self, FieldFlags, Setting};
+
+/// Flags of `grainbox sweep`.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// Built-in sweep to run: v0-scan (Fig. 4) or width-series (Fig. 3) (default: v0-scan).
+    #[arg(long, value_parser = builtin::parse, conflicts_with = "spec")]
+    pub scene: Option<Spec>,
+    /// Sweep spec file (TOML; docs/cli.md lists its keys, assets/sweeps/ has examples).
+    #[arg(long, value_name = "FILE")]
+    pub spec: Option<PathBuf>,
+    /// Override a parameter of every member, `key=value` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = args::setting)]
+    pub sets: Vec<Setting>,
+    /// Base seed; member k uses seed + k (default: the spec's, 1 for the built-ins).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Simulated time to measure each member for, s, after the warm-up (default: the
+    /// spec's, 200 for the built-ins).
+    #[arg(long, value_parser = args::positive)]
+    pub time: Option<f64>,
+    /// Simulated warm-up of each member, s (default: the spec's, 50 for the built-ins).
+    #[arg(long, value_parser = args::non_negative)]
+    pub warmup: Option<f64>,
+    /// The fields' cells and sampling interval (default: the spec's).
+    #[command(flatten)]
+    pub fields: FieldFlags,
+    /// List the members (index, label, seed, the parameters that vary; with --out,
+    /// whether each is done there) and run nothing.
+    #[arg(long)]
+    pub plan: bool,
+    /// With --plan: print the plan as JSON (for workflow tools).
+    #[arg(long, requires = "plan")]
+    pub json: bool,
+    /// Run only this member (its 0-based index or its label).
+    #[arg(long, value_name = "INDEX_OR_LABEL", conflicts_with = "chunk")]
+    pub member: Option<String>,
+    /// Run only chunk k of n (1 ≤ k ≤ n): the members whose index i has i mod n = k − 1.
+    #[arg(long, value_name = "K/N", value_parser = plan::chunk)]
+    pub chunk: Option<(usize, usize)>,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_parser = args::at_least_one)]
+    pub jobs: Option<usize>,
+    /// Output directory (created if missing).
+    #[arg(long, required_unless_present = "plan")]
+    pub out: Option<PathBuf>,
+}
+
+impl SweepArgs {
+    /// The spec these flags ask for: the built-in one or the file, with the overrides
+    /// applied, checked.
+    pub fn spec(&self) -> Result<Spec, CliError> {
+        let mut spec = match (&self.spec, &self.scene) {
+            (Some(path), _) => spec_file::read(path)?,
+            (None, Some(s)) => s.clone(),
+            (None, None) => builtin::find("v0-scan")
+                .ok_or_else(|| CliError::Io("no built-in v0-scan sweep".into()))?,
+        };
+        for (label, p) in &mut spec.sets {
+            for s in &self.sets {
+                p.apply(*s)
+                    .map_err(|e| CliError::BadInput(format!("--set {s} ({label}): {e}")))?;
+            }
+        }
+        if let Some(seed) = self.seed {
+            spec.base_seed = seed;
+        }
+        if let Some(t) = self.time {
+            spec.time = t;
+        }
+        if let Some(w) = self.warmup {
+            spec.warmup = w;
+        }
+        spec.fields = self.fields.config_or(spec.fields);
+        spec.check()?;
+        Ok(spec)
+    }
+
+    /// The members to run.
+    fn selection(&self, spec: &Spec) -> Result<Selection, CliError> {
+        Ok(match (&self.member, self.chunk) {
+            (Some(which), _) => Selection::Member(spec.member(which)?.index),
+            (None, Some((k, n))) => Selection::Chunk(k, n),
+            (None, None) => Selection::All,
+        })
+    }
+}
+
+/// Runs `grainbox sweep`.
+pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
+    let spec = args.spec()?;
+    let select = args.selection(&spec)?;
+    let members = select.pick(&spec)?;
+    if args.json {
+        println!("{}", plan::json(&spec, &members));
+        return Ok(());
+    }
+    if args.plan {
+        plan::print(&spec, &members, args.out.as_deref());
+        return Ok(());
+    }
+    let Some(out) = &args.out else {
+        return Err(CliError::BadInput("--out DIR is required".into()));
+    };
+    let dirs = run_spec(&spec, out, select, args.jobs)?;
+    if select != Selection::All {
+        eprintln!(
+            "grainbox sweep: {} of {} members of {} done in {}; `grainbox merge` joins the parts",
+            dirs.len(),
+            spec.len(),
+            spec.name,
+            out.display()
+        );
+        return Ok(());
+    }
+    let merged = merge::load(&dirs)?;
+    merge::write(&merged, out)?;
+    eprintln!(
+        "grainbox sweep: {} members; wrote {}",
+        merged.members.len(),
+        out.display()
+    );
+    Ok(())
+}
