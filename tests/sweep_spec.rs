@@ -307,7 +307,7 @@ fn a_killed_member_is_redone_on_rerun() {
     );
     let rerun = sweep();
     let err = stderr(&rerun);
-    assert!(err.contains("1 members already done"), "{err}");
+    assert!(err.contains("1 of 3 members already done"), "{err}");
     assert!(err.contains(&format!("{} done", LABELS[0])), "{err}");
     assert!(err.contains(&format!("{} done", LABELS[1])), "{err}");
     assert!(!err.contains(&format!("{} done", LABELS[2])), "{err}");

@@ -1,6 +1,7 @@
 //! What the subcommands share: the value parsers of their flags (clap refuses a bad value
-//! with exit code 2 and a message that names the flag), the field flags of `run` and
-//! `sweep`, and the resolution of a scene and its `--set`s.
+//! with exit code 2 and a message that names the flag), the field flags of `run`, `sweep`
+//! and `figure`, the member flags of `sweep` and `figure`, and the resolution of a scene
+//! and its `--set`s.
 
 use clap::Args;
 
@@ -80,7 +81,7 @@ pub fn apply(mut params: SimParams, sets: &[Setting]) -> Result<SimParams, CliEr
     Ok(params)
 }
 
-/// The field flags of `run` and `sweep`.
+/// The field flags of `run`, `sweep` and `figure`.
 #[derive(Args, Clone, Copy, Debug)]
 pub struct FieldFlags {
     /// Size of the field cells, mm (default 10, or the sweep spec's).
@@ -100,6 +101,31 @@ impl FieldFlags {
             ..base
         }
     }
+}
+
+/// The flags of `sweep` and `figure` that say how each member runs: its seed, warm-up,
+/// averaging time and fields, and how many members run at once. Each one not given is the
+/// sweep's or figure's own (docs/cli.md).
+#[derive(Args, Clone, Copy, Debug)]
+pub struct MemberFlags {
+    /// Base seed; member k uses seed + k (default: the spec's; 1 for the built-in sweeps
+    /// and the figures).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Simulated warm-up of each member, s (default: the spec's; 50 for the built-in
+    /// sweeps; a figure's own, docs/cli.md).
+    #[arg(long, value_parser = non_negative)]
+    pub warmup: Option<f64>,
+    /// Simulated averaging time of each member after its warm-up, s (default: the spec's;
+    /// 200 for the built-in sweeps; a figure's own, docs/cli.md).
+    #[arg(long, value_parser = positive)]
+    pub time: Option<f64>,
+    /// The fields' cells and sampling interval.
+    #[command(flatten)]
+    pub fields: FieldFlags,
+    /// Worker threads: members run at once (default: one per core).
+    #[arg(long, value_parser = at_least_one)]
+    pub jobs: Option<usize>,
 }
 
 #[cfg(test)]

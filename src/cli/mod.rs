@@ -1,5 +1,5 @@
 //! The native command line: `grainbox run`, `scenes`, `bench`, `sweep`, `merge`,
-//! `snapshot`.
+//! `figure`, `snapshot`.
 //!
 //! Errors in flags and values print a message that names the flag or key and exit with
 //! code 2.
@@ -8,6 +8,7 @@ mod args;
 mod bench;
 mod canvas;
 mod fields_out;
+mod figure;
 mod maps_png;
 mod plot;
 pub mod progress;
@@ -48,6 +49,9 @@ enum Command {
     /// Joins member directories of one sweep (from any machines) into sweep.csv and its
     /// plot; says which members are missing.
     Merge(sweep::merge::MergeArgs),
+    /// Makes a figure of the paper (fig2, fig3, fig4): its runs, the picture, its numbers
+    /// and claims.csv (does each claim hold, at grainbox's error?).
+    Figure(figure::FigureArgs),
     /// Renders the app or one of its views headless to a PNG (wgpu; software GPU works).
     Snapshot(snapshot::SnapshotArgs),
 }
@@ -72,6 +76,7 @@ pub fn main() -> ExitCode {
         Command::Sweep(args) => sweep::sweep(&args),
         Command::Merge(args) => sweep::merge::merge(&args),
         Command::Snapshot(args) => snapshot::snapshot(&args),
+        Command::Figure(args) => figure::figure(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -29,7 +29,7 @@ pub use runner::run_spec;
 pub use spec::{Member, Spec};
 
 use super::CliError;
-use super::args::{self, FieldFlags, Setting};
+use super::args::{self, MemberFlags, Setting};
 
 /// Flags of `grainbox sweep`.
 #[derive(Args, Debug)]
@@ -43,19 +43,9 @@ pub struct SweepArgs {
     /// Override a parameter of every member, `key=value` (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = args::setting)]
     pub sets: Vec<Setting>,
-    /// Base seed; member k uses seed + k (default: the spec's, 1 for the built-ins).
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Simulated time to measure each member for, s, after the warm-up (default: the
-    /// spec's, 200 for the built-ins).
-    #[arg(long, value_parser = args::positive)]
-    pub time: Option<f64>,
-    /// Simulated warm-up of each member, s (default: the spec's, 50 for the built-ins).
-    #[arg(long, value_parser = args::non_negative)]
-    pub warmup: Option<f64>,
-    /// The fields' cells and sampling interval (default: the spec's).
+    /// Each member's seed, warm-up, time and fields, and the worker threads.
     #[command(flatten)]
-    pub fields: FieldFlags,
+    pub run: MemberFlags,
     /// List the members (index, label, seed, the parameters that vary; with --out,
     /// whether each is done there) and run nothing.
     #[arg(long)]
@@ -69,9 +59,6 @@ pub struct SweepArgs {
     /// Run only chunk k of n (1 ≤ k ≤ n): the members whose index i has i mod n = k − 1.
     #[arg(long, value_name = "K/N", value_parser = plan::chunk)]
     pub chunk: Option<(usize, usize)>,
-    /// Worker threads (default: one per core).
-    #[arg(long, value_parser = args::at_least_one)]
-    pub jobs: Option<usize>,
     /// Output directory (created if missing).
     #[arg(long, required_unless_present = "plan")]
     pub out: Option<PathBuf>,
@@ -93,16 +80,11 @@ impl SweepArgs {
                     .map_err(|e| CliError::BadInput(format!("--set {s} ({label}): {e}")))?;
             }
         }
-        if let Some(seed) = self.seed {
-            spec.base_seed = seed;
-        }
-        if let Some(t) = self.time {
-            spec.time = t;
-        }
-        if let Some(w) = self.warmup {
-            spec.warmup = w;
-        }
-        spec.fields = self.fields.config_or(spec.fields);
+        let run = &self.run;
+        spec.base_seed = run.seed.unwrap_or(spec.base_seed);
+        spec.time = run.time.unwrap_or(spec.time);
+        spec.warmup = run.warmup.unwrap_or(spec.warmup);
+        spec.fields = run.fields.config_or(spec.fields);
         spec.check()?;
         Ok(spec)
     }
@@ -133,7 +115,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     let Some(out) = &args.out else {
         return Err(CliError::BadInput("--out DIR is required".into()));
     };
-    let dirs = run_spec(&spec, out, select, args.jobs)?;
+    let dirs = run_spec("grainbox sweep", &spec, out, select, args.run.jobs)?;
     if select != Selection::All {
         eprintln!(
             "grainbox sweep: {} of {} members of {} done in {}; `grainbox merge` joins the parts",

@@ -15,12 +15,14 @@ use crate::cli::CliError;
 use crate::cli::progress::Progress;
 
 /// Runs the members of `spec` that `select` picks, `jobs` at a time (default: one per
-/// core), each into `out/LABEL/` ([`member_dir`]), with a progress report on stderr.
+/// core), each into `out/LABEL/` ([`member_dir`]), with a progress report on stderr whose
+/// lines start with `what` (e.g. `grainbox sweep`).
 /// Members already done there (of this spec) are skipped; broken ones (no `done`, a stale
 /// temporary directory) are redone. Everything is checked first: a bad spec or selection,
 /// or a directory of another spec under a member's name, is refused before any run.
 /// Returns the selected members' directories, in index order.
 pub fn run_spec(
+    what: &str,
     spec: &Spec,
     out: &Path,
     select: Selection,
@@ -57,13 +59,14 @@ pub fn run_spec(
         .map_err(|e| CliError::Io(format!("cannot start worker threads: {e}")))?;
     let skipped = dirs.len();
     let progress = Progress::sim_time(
-        "grainbox sweep",
+        what,
         todo.len() as f64 * (spec.warmup + spec.time),
         todo.len(),
     );
     if skipped > 0 {
         progress.println(&format!(
-            "grainbox sweep: {skipped} members already done in {}, skipped",
+            "{what}: {skipped} of {} members already done in {}, skipped",
+            skipped + todo.len(),
             out.display()
         ));
     }
@@ -75,10 +78,9 @@ pub fn run_spec(
                 member_dir::clear_leftovers(out, &m.label)?;
                 let r = measure(spec, &m, &progress)?;
                 let info = MemberInfo::new(spec, &m);
-                let dir =
-                    member_dir::write_atomically(out, &info, |tmp| write(tmp, spec, &m, &r))?;
+                let dir = member_dir::write_atomically(out, &info, |tmp| write(tmp, spec, &m, &r))?;
                 progress.member_done(&format!(
-                    "grainbox sweep: {} done in {:.0} s wall (cells {}, width {} mm, intensity {} mm/s)",
+                    "{what}: {} done in {:.0} s wall (cells {}, width {} mm, intensity {} mm/s)",
                     m.label,
                     r.wall,
                     r.conv.cells,
@@ -96,7 +98,7 @@ pub fn run_spec(
     dirs.sort_by_key(|d| d.0);
     if ran > 0 {
         eprintln!(
-            "grainbox sweep: {ran} members run in {:.0} s wall into {}",
+            "{what}: {ran} members run in {:.0} s wall into {}",
             clock.elapsed().as_secs_f64(),
             out.display()
         );
