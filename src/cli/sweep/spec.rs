@@ -36,8 +36,8 @@ pub struct Spec {
 pub struct Member {
     /// Its index, 0-based: set × seeds_per_set + replica.
     pub index: usize,
-    /// Its label and directory name: the set's label, plus `_s{replica}` when a set has
-    /// several seeds.
+    /// Its label and directory name: the set's label, plus `_s1`, `_s2`, … (the replica,
+    /// counted from 1) when a set has several seeds.
     pub label: String,
     /// Index of its parameter set in [`Spec::sets`].
     pub set: usize,
@@ -90,7 +90,7 @@ impl Spec {
                 let label = if self.seeds_per_set == 1 {
                     label.clone()
                 } else {
-                    format!("{label}_s{replica}")
+                    format!("{label}_s{}", replica + 1)
                 };
                 out.push(Member {
                     index,
@@ -253,11 +253,11 @@ mod tests {
         let s = spec(3);
         let m = s.members();
         assert_eq!(m.len(), 6);
-        assert_eq!(m[4].label, "b_s1");
+        assert_eq!(m[4].label, "b_s2");
         assert_eq!((m[4].set, m[4].replica, m[4].seed), (1, 1, 14));
         assert_eq!(spec(1).members()[1].label, "b");
         assert_eq!(s.varying(), vec![ParamKey::AlphaW]);
-        assert_eq!(s.member("b_s1").expect("a member").index, 4);
+        assert_eq!(s.member("b_s2").expect("a member").index, 4);
         assert!(
             s.member("6")
                 .is_err_and(|e| format!("{e:?}").contains("0..5"))

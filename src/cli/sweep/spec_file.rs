@@ -260,9 +260,9 @@ mod tests {
         .expect("a spec");
         assert_eq!(spec.len(), 2 * 4 * 2);
         let m = spec.members();
-        assert_eq!(m[0].label, "lo_alpha_w=0.7_g_eff=350_s0");
-        assert_eq!(m[3].label, "lo_alpha_w=0.7_g_eff=1000_s1");
-        assert_eq!(m[8].label, "base=piston_alpha_w=0.7_g_eff=350_s0");
+        assert_eq!(m[0].label, "lo_alpha_w=0.7_g_eff=350_s1");
+        assert_eq!(m[3].label, "lo_alpha_w=0.7_g_eff=1000_s2");
+        assert_eq!(m[8].label, "base=piston_alpha_w=0.7_g_eff=350_s1");
         assert_eq!(
             (m[3].seed, m[3].params.n, m[3].params.g_eff()),
             (10, 200, 1000.0)
