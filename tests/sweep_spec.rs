@@ -1,8 +1,9 @@
 //! Sweep spec files, `grainbox sweep --plan/--member/--chunk` and `grainbox merge`: bad
 //! specs and selections are refused before anything runs, chunked runs on "two machines"
-//! merge to exactly what one machine's sweep writes, a killed member is redone on rerun,
-//! and merges across specs or builds stop. Tiny members (100 disks, under a simulated
-//! second), so this runs in seconds.
+//! merge to exactly what one machine's sweep writes, a killed member (a sweep killed
+//! mid-run, or the leftovers of one killed while writing) is redone on rerun, and merges
+//! across specs or builds stop. Tiny members (100 disks, a few simulated seconds at
+//! most), so this runs in seconds.
 
 mod common;
 
@@ -32,6 +33,19 @@ fn write_spec(dir: &Path, name: &str, text: &str) -> PathBuf {
 
 fn stderr(out: &std::process::Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Runs grainbox with `args` and a plain progress line at every report (stderr is not a
+/// terminal here); requires it to succeed and returns its stderr.
+fn with_plain_progress(args: &[&str]) -> String {
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_grainbox"))
+        .args(args)
+        .env("GRAINBOX_PROGRESS_S", "0")
+        .output()
+        .expect("grainbox runs");
+    let err = stderr(&run);
+    assert!(run.status.success(), "grainbox {args:?}: {err}");
+    err
 }
 
 fn read(path: PathBuf) -> String {
@@ -171,21 +185,15 @@ fn chunked_runs_merge_to_one_machines_sweep() {
     let spec = write_spec(&dir, "tiny.toml", TINY);
     let one = dir.join("one");
     let (a, b, merged) = (dir.join("a"), dir.join("b"), dir.join("merged"));
-    let run = std::process::Command::new(env!("CARGO_BIN_EXE_grainbox"))
-        .args([
-            "sweep",
-            "--spec",
-            arg(&spec),
-            "--jobs",
-            "2",
-            "--out",
-            arg(&one),
-        ])
-        .env("GRAINBOX_PROGRESS_S", "0")
-        .output()
-        .expect("grainbox runs");
-    let err = stderr(&run);
-    assert!(run.status.success(), "{err}");
+    let err = with_plain_progress(&[
+        "sweep",
+        "--spec",
+        arg(&spec),
+        "--jobs",
+        "2",
+        "--out",
+        arg(&one),
+    ]);
     // Not a terminal: plain progress lines.
     assert!(
         err.contains("grainbox sweep: ")
@@ -240,9 +248,9 @@ fn chunked_runs_merge_to_one_machines_sweep() {
     assert_eq!(info["params"]["n"], "100");
     assert_eq!(info["version"], env!("CARGO_PKG_VERSION"));
     assert!(info["commit"].as_str().is_some_and(|c| !c.is_empty()));
-    // One member again with `grainbox run`: the same fields.
+    // One member again with `grainbox run`: the same fields, and plain progress lines.
     let single = dir.join("single");
-    grainbox_ok(&[
+    let err = with_plain_progress(&[
         "run",
         "--spec",
         arg(&spec),
@@ -251,6 +259,11 @@ fn chunked_runs_merge_to_one_machines_sweep() {
         "--out",
         arg(&single),
     ]);
+    assert!(
+        err.lines()
+            .any(|l| l.starts_with("grainbox run: ") && l.contains("/0.7 simulated s")),
+        "no progress lines in: {err}"
+    );
     assert_eq!(
         read(single.join("fields.json")),
         read(one.join(LABELS[1]).join("fields.json"))
@@ -399,4 +412,91 @@ fn merge_refuses_other_specs_and_builds() {
     std::fs::create_dir_all(&nothing).expect("an empty directory");
     let empty = grainbox(&["merge", arg(&nothing), "--out", arg(&dir.join("m"))]);
     assert_eq!(empty.status.code(), Some(2), "{}", stderr(&empty));
+}
+
+/// A sweep killed (SIGKILL) in the middle of its second member leaves the first one whole
+/// (with its `done`) and nothing of the second; a rerun skips the first, runs the second,
+/// and ends with the fields and sweep.csv of a run never killed.
+#[test]
+fn a_sweep_killed_mid_run_is_finished_by_a_rerun() {
+    use std::io::BufRead as _;
+    let dir = out_dir("spec-sigkill");
+    let spec = write_spec(
+        &dir,
+        "two.toml",
+        "name = \"two\"\nwarmup = 0.5\ntime = 40\n[set]\nn = 1000\n[grid]\nalpha_w = [0.5, 1.0]\n",
+    );
+    let labels = ["alpha_w=0.5", "alpha_w=1"];
+    let (clean, out) = (dir.join("clean"), dir.join("out"));
+    grainbox_ok(&["sweep", "--spec", arg(&spec), "--out", arg(&clean)]);
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_grainbox"))
+        .args([
+            "sweep",
+            "--spec",
+            arg(&spec),
+            "--jobs",
+            "1",
+            "--out",
+            arg(&out),
+        ])
+        .env("GRAINBOX_PROGRESS_S", "0")
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("grainbox starts");
+    // Killed when one member is done and the other 1.5 simulated s into its 40.5 (about a
+    // second of wall time each; a progress line every simulated second).
+    let pipe = child.stderr.take().expect("its stderr");
+    let mut lines = std::io::BufReader::new(pipe).lines();
+    let done = |l: &str| -> Option<f64> {
+        let (_, rest) = l.split_once("%, ")?;
+        rest.split_once("/81.0 simulated s, 1/2 members")?
+            .0
+            .parse()
+            .ok()
+    };
+    let line = lines
+        .by_ref()
+        .map_while(Result::ok)
+        .find(|l| done(l).is_some_and(|d| d >= 42.0))
+        .expect("a progress line 1.5 simulated s into the second member");
+    child.kill().expect("kills grainbox");
+    let status = child.wait().expect("grainbox ends");
+    assert!(
+        !status.success(),
+        "grainbox finished before the kill ({line})"
+    );
+    assert!(
+        !out.join("sweep.csv").exists(),
+        "a killed sweep wrote sweep.csv"
+    );
+    let whole: Vec<&str> = labels
+        .iter()
+        .copied()
+        .filter(|l| out.join(l).exists())
+        .collect();
+    for l in &whole {
+        assert!(
+            out.join(l).join("done").is_file(),
+            "{l} is there without done"
+        );
+    }
+    assert_eq!(whole.len(), 1, "not one member done at the kill ({line})");
+    let rerun = grainbox_ok(&["sweep", "--spec", arg(&spec), "--out", arg(&out)]);
+    let err = stderr(&rerun);
+    assert!(err.contains("1 of 2 members already done"), "{err}");
+    for l in labels {
+        let redone = err.contains(&format!("{l} done"));
+        assert_eq!(redone, l != whole[0], "{l}: {err}");
+    }
+    for l in labels {
+        assert_eq!(
+            read(out.join(l).join("fields.json")),
+            read(clean.join(l).join("fields.json")),
+            "{l}"
+        );
+    }
+    assert_eq!(
+        without_wall_time(&read(out.join("sweep.csv"))),
+        without_wall_time(&read(clean.join("sweep.csv")))
+    );
 }

@@ -76,8 +76,26 @@ impl Progress {
     }
 
     fn new(what: &str, unit: Unit, total: u64, members: usize) -> Self {
-        let bar = std::io::stderr().is_terminal().then(|| {
-            let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+        let terminal = std::io::stderr().is_terminal();
+        Self::drawn_to(
+            what,
+            unit,
+            total,
+            members,
+            terminal.then(ProgressDrawTarget::stderr),
+        )
+    }
+
+    /// Progress drawn as a bar to `target`, or in plain lines on stderr without one.
+    fn drawn_to(
+        what: &str,
+        unit: Unit,
+        total: u64,
+        members: usize,
+        target: Option<ProgressDrawTarget>,
+    ) -> Self {
+        let bar = target.map(|target| {
+            let bar = ProgressBar::with_draw_target(Some(total), target);
             let style = ProgressStyle::with_template(
                 "{prefix} [{bar:30}] {percent:>3}% {msg} ({elapsed} gone, ETA {eta})",
             )
@@ -272,6 +290,84 @@ mod tests {
         assert_eq!(human(12.4), "12 s");
         assert_eq!(human(185.0), "3 min 05 s");
         assert_eq!(human(3720.0), "1 h 02 min");
+    }
+
+    /// A terminal that keeps what is written to it.
+    #[derive(Clone, Debug, Default)]
+    struct Recorder(Arc<Mutex<String>>);
+
+    impl Recorder {
+        fn text(&self) -> String {
+            self.0.lock().map(|t| t.clone()).unwrap_or_default()
+        }
+        fn push(&self, s: &str) -> std::io::Result<()> {
+            if let Ok(mut t) = self.0.lock() {
+                t.push_str(s);
+            }
+            Ok(())
+        }
+    }
+
+    impl indicatif::TermLike for Recorder {
+        fn width(&self) -> u16 {
+            200
+        }
+        fn move_cursor_up(&self, _: usize) -> std::io::Result<()> {
+            Ok(())
+        }
+        fn move_cursor_down(&self, _: usize) -> std::io::Result<()> {
+            Ok(())
+        }
+        fn move_cursor_right(&self, _: usize) -> std::io::Result<()> {
+            Ok(())
+        }
+        fn move_cursor_left(&self, _: usize) -> std::io::Result<()> {
+            Ok(())
+        }
+        fn write_line(&self, s: &str) -> std::io::Result<()> {
+            self.push(s)?;
+            self.push("\n")
+        }
+        fn write_str(&self, s: &str) -> std::io::Result<()> {
+            self.push(s)
+        }
+        fn clear_line(&self) -> std::io::Result<()> {
+            self.push("<clear>")
+        }
+        fn flush(&self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    /// On a terminal: a bar with the simulated time done, the members done and an ETA,
+    /// the members' lines above it, and nothing left when it is done.
+    #[test]
+    fn the_bar_shows_simulated_time_members_and_an_eta() {
+        let term = Recorder::default();
+        let target = ProgressDrawTarget::term_like_with_hz(Box::new(term.clone()), 200);
+        let p = Progress::drawn_to("grainbox sweep", Unit::SimTime, 10_000_000, 3, Some(target));
+        p.add_sim_time(4.0);
+        std::thread::sleep(Duration::from_millis(20));
+        p.member_done("grainbox sweep: a done");
+        std::thread::sleep(Duration::from_millis(20));
+        p.add_sim_time(0.5);
+        let screen = term.text();
+        assert!(screen.contains("grainbox sweep: a done"), "{screen}");
+        // The last drawing of the bar (each is cleared before the next).
+        let bar = screen
+            .rsplit("<clear>")
+            .find(|l| l.contains("grainbox sweep ["))
+            .unwrap_or_else(|| panic!("no bar in {screen}"));
+        assert!(
+            bar.contains(" 45% 4.5/10.0 simulated s, 1/3 members") && bar.contains("ETA"),
+            "{bar}"
+        );
+        p.finish();
+        assert!(
+            term.text().ends_with("<clear>"),
+            "the bar is left: {}",
+            term.text()
+        );
     }
 
     /// A run cut into slices does exactly the events of one run to the same time.
