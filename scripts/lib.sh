@@ -322,20 +322,29 @@ ensure_node_modules() {
 
 # --- Snakemake ------------------------------------------------------------------------------
 
-# The Snakemake that runs workflow/Snakefile in scripts/test: from PyPI, pinned, into a
-# virtual environment of its own outside the repository (it outlives `cargo clean`), once.
-# Snakemake 9 needs Python 3.11 or newer.
+# The Snakemake that runs workflow/Snakefile in scripts/test, with the Slurm executor plugin
+# (whose profile, workflow/profiles/slurm, scripts/test dry-runs): from PyPI, pinned, into
+# a virtual environment of its own outside the repository (it outlives `cargo clean`),
+# once. Snakemake 9 needs Python 3.11 or newer.
 SNAKEMAKE_VERSION="9.27.2"
-SNAKEMAKE_VENV="${XDG_CACHE_HOME:-$HOME/.cache}/grainbox/snakemake-$SNAKEMAKE_VERSION"
+SNAKEMAKE_SLURM_VERSION="2.8.0"
+SNAKEMAKE_VENV="${XDG_CACHE_HOME:-$HOME/.cache}/grainbox/snakemake-$SNAKEMAKE_VERSION-slurm-$SNAKEMAKE_SLURM_VERSION"
 
-# ensure_snakemake: $SNAKEMAKE_VENV/bin/snakemake at exactly SNAKEMAKE_VERSION.
+# snakemake_versions: "SNAKEMAKE PLUGIN" as installed in SNAKEMAKE_VENV (empty if not).
+snakemake_versions() {
+    [[ -x $SNAKEMAKE_VENV/bin/python ]] || return 0
+    "$SNAKEMAKE_VENV/bin/python" -c '
+from importlib.metadata import version
+print(version("snakemake"), version("snakemake-executor-plugin-slurm"))' 2>/dev/null || true
+}
+
+# ensure_snakemake: $SNAKEMAKE_VENV/bin/snakemake at exactly SNAKEMAKE_VERSION, with
+# snakemake-executor-plugin-slurm at SNAKEMAKE_SLURM_VERSION.
 ensure_snakemake() {
-    local have=""
-    if [[ -x $SNAKEMAKE_VENV/bin/snakemake ]]; then
-        have=$("$SNAKEMAKE_VENV/bin/snakemake" --version 2>/dev/null || true)
-    fi
-    if [[ $have == "$SNAKEMAKE_VERSION" ]]; then
-        note "snakemake $SNAKEMAKE_VERSION present ($SNAKEMAKE_VENV)"
+    local want="$SNAKEMAKE_VERSION $SNAKEMAKE_SLURM_VERSION" have
+    have=$(snakemake_versions)
+    if [[ $have == "$want" ]]; then
+        note "snakemake $SNAKEMAKE_VERSION and its Slurm executor $SNAKEMAKE_SLURM_VERSION present ($SNAKEMAKE_VENV)"
         return
     fi
     command -v python3 >/dev/null || ensure_apt_packages python3
@@ -343,10 +352,11 @@ ensure_snakemake() {
         die "snakemake $SNAKEMAKE_VERSION needs Python 3.11 or newer; python3 is $(python3 --version)"
     # Debian splits venv's pip bootstrap (ensurepip) into python3-venv.
     python3 -c 'import ensurepip, venv' 2>/dev/null || ensure_apt_packages python3-venv
-    note "installing snakemake $SNAKEMAKE_VERSION from PyPI into $SNAKEMAKE_VENV (python3 -m venv + pip: ~1 min, once)"
+    note "installing snakemake $SNAKEMAKE_VERSION and snakemake-executor-plugin-slurm $SNAKEMAKE_SLURM_VERSION from PyPI into $SNAKEMAKE_VENV (python3 -m venv + pip: ~1 min, once)"
     rm -rf "$SNAKEMAKE_VENV"
     python3 -m venv "$SNAKEMAKE_VENV"
-    "$SNAKEMAKE_VENV/bin/pip" install --quiet --disable-pip-version-check "snakemake==$SNAKEMAKE_VERSION"
-    have=$("$SNAKEMAKE_VENV/bin/snakemake" --version)
-    [[ $have == "$SNAKEMAKE_VERSION" ]] || die "snakemake --version says '$have' after installing $SNAKEMAKE_VERSION"
+    "$SNAKEMAKE_VENV/bin/pip" install --quiet --disable-pip-version-check \
+        "snakemake==$SNAKEMAKE_VERSION" "snakemake-executor-plugin-slurm==$SNAKEMAKE_SLURM_VERSION"
+    have=$(snakemake_versions)
+    [[ $have == "$want" ]] || die "the venv has snakemake and its Slurm plugin at '$have' after installing $want"
 }

@@ -5,7 +5,8 @@
 #       --config spec=my-sweep.toml out=/shared/out/my-sweep grainbox=/shared/bin/grainbox
 #
 # Set your account and partition below (or drop them where the cluster has defaults).
-# Each member is one single-core job; `grainbox merge` runs as one more at the end.
+# Each member is one single-core job; `grainbox merge` runs at the end where snakemake
+# runs (a local rule of the Snakefile).
 executor: slurm
 jobs: 100                 # members queued at once
 latency-wait: 60          # s to wait for a member's files on a shared file system
