@@ -407,7 +407,11 @@ fn merge_refuses_other_specs_and_builds() {
         arg(&a),
     ]);
     assert_eq!(mixed.status.code(), Some(2), "{}", stderr(&mixed));
-    assert!(stderr(&mixed).contains("not of spec"), "{}", stderr(&mixed));
+    assert!(
+        stderr(&mixed).contains("of spec tiny with other settings"),
+        "{}",
+        stderr(&mixed)
+    );
     let nothing = dir.join("nothing");
     std::fs::create_dir_all(&nothing).expect("an empty directory");
     let empty = grainbox(&["merge", arg(&nothing), "--out", arg(&dir.join("m"))]);

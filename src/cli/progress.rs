@@ -195,8 +195,9 @@ impl Progress {
         let i = &self.inner;
         let done = i.done.load(Ordering::Relaxed).min(i.total);
         if let Some(bar) = &i.bar {
-            bar.set_position(done);
+            // The message first: setting the position may draw the bar.
             bar.set_message(self.message());
+            bar.set_position(done);
             return;
         }
         let Ok(mut last) = i.last_line.lock() else {

@@ -28,6 +28,12 @@ use grainbox_core::{ParamKey, SimParams};
 use grainbox_measure::fields::FieldConfig;
 use members::Plan;
 
+/// What a figure runs without `--seeds`, `--seed`, `--warmup` and `--time` (the end of
+/// `grainbox figure --help`).
+const FIGURE_DEFAULTS: &str = "A figure's own defaults: --seed 1; --warmup 30 s quick, 50 s \
+full; --time 100 s quick, 400 s full (fig4 full: 300 s); --seeds 2 quick, 4 full (fig4: 1 \
+quick, 3 full).";
+
 /// Which figure of the paper.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Which {
@@ -52,6 +58,7 @@ impl Which {
 
 /// Flags of `grainbox figure`.
 #[derive(Args, Debug)]
+#[command(after_help = FIGURE_DEFAULTS)]
 pub struct FigureArgs {
     /// The figure.
     #[arg(value_enum)]

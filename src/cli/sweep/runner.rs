@@ -37,15 +37,18 @@ pub fn run_spec(
         match member_dir::state(out, &m.label, &hash) {
             State::Done(_) => dirs.push((m.index, out.join(&m.label))),
             State::Foreign(info) => {
+                let whose = if info.spec == spec.name {
+                    format!("spec {} with other settings", info.spec)
+                } else {
+                    format!("spec {}", info.spec)
+                };
                 return Err(CliError::BadInput(format!(
-                    "{} holds member {} of spec {} (hash {}), not of spec {} (hash {}): use \
-                     another --out, or remove it",
+                    "{} holds member {} of {whose} (hash {}), not of this spec {} (hash \
+                     {hash}): use another --out, or remove it",
                     out.join(&m.label).display(),
                     info.index,
-                    info.spec,
                     info.spec_hash,
                     spec.name,
-                    hash
                 )));
             }
             State::Broken | State::Absent => todo.push(m),
