@@ -104,25 +104,30 @@ fn claims(dir: &Path) -> Vec<Vec<String>> {
     out
 }
 
+/// A fig3 of two boxes in a few seconds.
+const TINY_FIG3: [&str; 12] = [
+    "figure",
+    "fig3",
+    "--lx",
+    "90,180",
+    "--seeds",
+    "1",
+    "--warmup",
+    "5",
+    "--time",
+    "20",
+    "--set",
+    "g_eff=3000",
+];
+
 #[test]
 fn fig3_draws_one_framed_panel_per_box_and_decides_its_claims() {
     let dir = out_dir("figure-fig3");
-    let run = [
-        "figure",
-        "fig3",
-        "--lx",
-        "90,180",
-        "--seeds",
-        "1",
-        "--warmup",
-        "5",
-        "--time",
-        "20",
-        "--set",
-        "g_eff=3000",
-        "--out",
-        arg(&dir),
-    ];
+    let run: Vec<&str> = TINY_FIG3
+        .iter()
+        .copied()
+        .chain(["--out", arg(&dir)])
+        .collect();
     grainbox_ok(&run);
     let (header, rows) = csv(&dir.join("fig3.csv"));
     assert_eq!(
@@ -267,4 +272,49 @@ fn keys_a_figure_varies_itself_are_refused_before_anything_runs() {
         assert!(err.contains(says), "{args:?}: {err}");
     }
     assert!(!dir.join("members").exists(), "nothing ran");
+}
+
+/// A figure's members in two chunks (as two batch jobs would run them), then the same
+/// command without --chunk: it runs none and draws the numbers of one machine's run;
+/// --plan lists the members, and a member past the end is refused before anything runs.
+#[test]
+fn a_figure_in_chunks_draws_what_one_run_draws() {
+    let dir = out_dir("figure-chunks");
+    let (one, parts) = (dir.join("one"), dir.join("parts"));
+    let with = |extra: &[&str]| -> Vec<String> {
+        TINY_FIG3
+            .iter()
+            .chain(extra)
+            .map(|s| s.to_string())
+            .collect()
+    };
+    let run = |args: Vec<String>| {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        grainbox_ok(&a)
+    };
+    run(with(&["--out", arg(&one)]));
+    let plan = run(with(&["--plan"]));
+    let text = String::from_utf8_lossy(&plan.stdout).into_owned();
+    assert!(
+        text.contains("spec fig3") && text.contains("lx=90_s1") && text.contains("lx=180_s1"),
+        "{text}"
+    );
+    let bad = with(&["--member", "2", "--out", arg(&parts)]);
+    let refused = grainbox(&bad.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("0..1"));
+    assert!(!parts.exists(), "a refused part wrote {}", parts.display());
+    for chunk in ["1/2", "2/2"] {
+        run(with(&["--chunk", chunk, "--out", arg(&parts)]));
+        assert!(!parts.join("fig3.csv").exists(), "a part drew the figure");
+    }
+    let draw = run(with(&["--out", arg(&parts)]));
+    assert!(String::from_utf8_lossy(&draw.stderr).contains("2 of 2 members already done"));
+    for file in ["fig3.csv", "claims.csv"] {
+        assert_eq!(
+            std::fs::read_to_string(parts.join(file)).expect("the parts' file"),
+            std::fs::read_to_string(one.join(file)).expect("one run's file"),
+            "{file}"
+        );
+    }
 }

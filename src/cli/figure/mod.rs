@@ -6,6 +6,7 @@
 //! claim holds at that error), and `figure.json` (the run's settings, cost, build and the
 //! panels' places in the picture).
 
+mod as_spec;
 mod claims;
 mod estimate;
 mod fig2;
@@ -13,7 +14,6 @@ mod fig3;
 mod fig4;
 mod layout;
 mod members;
-mod run;
 
 use std::cell::RefCell;
 use std::path::PathBuf;
@@ -24,6 +24,7 @@ use serde_json::json;
 
 use super::CliError;
 use super::args::{self, MemberFlags, Setting, apply};
+use super::sweep::{PartFlags, Selection, run_spec};
 use grainbox_core::{ParamKey, SimParams};
 use grainbox_measure::fields::FieldConfig;
 use members::Plan;
@@ -91,9 +92,13 @@ pub struct FigureArgs {
     /// full: 300 s); default fields.
     #[command(flatten)]
     pub run: MemberFlags,
+    /// --plan lists the figure's members, --member and --chunk run a part of them (for
+    /// batch schedulers); the figure is drawn when all are done.
+    #[command(flatten)]
+    pub part: PartFlags,
     /// Output directory (created if missing); the members go to `DIR/members/`.
-    #[arg(long)]
-    pub out: PathBuf,
+    #[arg(long, required_unless_present = "plan")]
+    pub out: Option<PathBuf>,
 }
 
 impl FigureArgs {
@@ -163,11 +168,23 @@ pub fn figure(args: &FigureArgs) -> Result<(), CliError> {
         Which::Fig4 => fig4::points(args)?,
     };
     let plan = Plan::new(&points, seeds, args.run.seed.unwrap_or(1), warmup, time);
+    let spec = as_spec::spec(
+        which.name(),
+        &plan,
+        args.run.fields.config_or(FieldConfig::default()),
+    );
+    let select = args.part.selection(&spec)?;
+    let members_in = args.out.as_ref().map(|d| d.join("members"));
+    if args.part.show_plan(&spec, members_in.as_deref())? {
+        return Ok(());
+    }
+    let (Some(dir), Some(members)) = (&args.out, members_in) else {
+        return Err(CliError::BadInput("--out DIR is required".into()));
+    };
     let out = Output {
-        dir: args.out.clone(),
+        dir: dir.clone(),
         placed: RefCell::new(Vec::new()),
     };
-    let members = out.dir.join("members");
     let clock = Instant::now();
     eprintln!(
         "grainbox figure {}: {} points × {seeds} seeds = {} runs of {warmup} + {time} simulated s",
@@ -175,13 +192,18 @@ pub fn figure(args: &FigureArgs) -> Result<(), CliError> {
         points.len(),
         plan.members.len()
     );
-    run::run(
-        which.name(),
-        &plan,
-        &members,
-        args.run.fields.config_or(FieldConfig::default()),
-        args.run.jobs,
-    )?;
+    let what = format!("grainbox figure {}", which.name());
+    let ran = run_spec(&what, &spec, &members, select, args.run.jobs)?;
+    if select != Selection::All {
+        eprintln!(
+            "{what}: {} of {} members done in {}; the same command without --member or \
+             --chunk draws the figure when all are there",
+            ran.len(),
+            spec.len(),
+            members.display()
+        );
+        return Ok(());
+    }
     let outcomes = members::load(&members, &plan)?;
     let claims = match which {
         Which::Fig2 => fig2::finish(&out, &outcomes)?,

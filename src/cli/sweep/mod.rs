@@ -24,7 +24,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-pub use plan::Selection;
+pub use plan::{PartFlags, Selection};
 pub use runner::run_spec;
 pub use spec::{Member, Spec};
 
@@ -46,19 +46,9 @@ pub struct SweepArgs {
     /// Each member's seed, warm-up, time and fields, and the worker threads.
     #[command(flatten)]
     pub run: MemberFlags,
-    /// List the members (index, label, seed, the parameters that vary; with --out,
-    /// whether each is done there) and run nothing.
-    #[arg(long)]
-    pub plan: bool,
-    /// With --plan: print the plan as JSON (for workflow tools).
-    #[arg(long, requires = "plan")]
-    pub json: bool,
-    /// Run only this member (its 0-based index or its label).
-    #[arg(long, value_name = "INDEX_OR_LABEL", conflicts_with = "chunk")]
-    pub member: Option<String>,
-    /// Run only chunk k of n (1 ≤ k ≤ n): the members whose index i has i mod n = k − 1.
-    #[arg(long, value_name = "K/N", value_parser = plan::chunk)]
-    pub chunk: Option<(usize, usize)>,
+    /// --plan, --member, --chunk.
+    #[command(flatten)]
+    pub part: PartFlags,
     /// Output directory (created if missing).
     #[arg(long, required_unless_present = "plan")]
     pub out: Option<PathBuf>,
@@ -88,28 +78,13 @@ impl SweepArgs {
         spec.check()?;
         Ok(spec)
     }
-
-    /// The members to run.
-    fn selection(&self, spec: &Spec) -> Result<Selection, CliError> {
-        Ok(match (&self.member, self.chunk) {
-            (Some(which), _) => Selection::Member(spec.member(which)?.index),
-            (None, Some((k, n))) => Selection::Chunk(k, n),
-            (None, None) => Selection::All,
-        })
-    }
 }
 
 /// Runs `grainbox sweep`.
 pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     let spec = args.spec()?;
-    let select = args.selection(&spec)?;
-    let members = select.pick(&spec)?;
-    if args.json {
-        println!("{}", plan::json(&spec, &members));
-        return Ok(());
-    }
-    if args.plan {
-        plan::print(&spec, &members, args.out.as_deref());
+    let select = args.part.selection(&spec)?;
+    if args.part.show_plan(&spec, args.out.as_deref())? {
         return Ok(());
     }
     let Some(out) = &args.out else {

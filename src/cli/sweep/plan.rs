@@ -1,7 +1,9 @@
-//! Which members to run ([`Selection`]: all, one, or a chunk) and `grainbox sweep --plan`,
-//! the list of them.
+//! Which members to run ([`Selection`]: all, one, or a chunk; the flags that say so,
+//! [`PartFlags`], shared by `sweep` and `figure`) and `--plan`, the list of them.
 
 use std::path::Path;
+
+use clap::Args;
 
 use super::member_dir::{self, State};
 use super::spec::{Member, Spec};
@@ -48,6 +50,54 @@ impl Selection {
                     .collect())
             }
         }
+    }
+}
+
+/// The flags of `sweep` and `figure` that list the members or pick a part of them.
+#[derive(Args, Clone, Debug, Default)]
+pub struct PartFlags {
+    /// List the members (index, label, seed, the parameters that vary; with --out,
+    /// whether each is done there) and run nothing.
+    #[arg(long)]
+    pub plan: bool,
+    /// With --plan: print the plan as JSON (for workflow tools).
+    #[arg(long, requires = "plan")]
+    pub json: bool,
+    /// Run only this member (its 0-based index or its label).
+    #[arg(long, value_name = "INDEX_OR_LABEL", conflicts_with = "chunk")]
+    pub member: Option<String>,
+    /// Run only chunk k of n (1 ≤ k ≤ n): the members whose index i has i mod n = k − 1.
+    #[arg(long, value_name = "K/N", value_parser = chunk)]
+    pub chunk: Option<(usize, usize)>,
+}
+
+impl PartFlags {
+    /// The members of `spec` these flags pick (a member or chunk that is not there is
+    /// refused).
+    pub fn selection(&self, spec: &Spec) -> Result<Selection, CliError> {
+        let select = match (&self.member, self.chunk) {
+            (Some(which), _) => Selection::Member(spec.member(which)?.index),
+            (None, Some((k, n))) => Selection::Chunk(k, n),
+            (None, None) => Selection::All,
+        };
+        select.pick(spec)?;
+        Ok(select)
+    }
+
+    /// With `--plan`: prints the plan of the selected members of `spec` (a table, with
+    /// each member's state in `out` if given, or with `--json` the JSON) and returns
+    /// true; without it, prints nothing and returns false.
+    pub fn show_plan(&self, spec: &Spec, out: Option<&Path>) -> Result<bool, CliError> {
+        if !self.plan {
+            return Ok(false);
+        }
+        let members = self.selection(spec)?.pick(spec)?;
+        if self.json {
+            println!("{}", json(spec, &members));
+        } else {
+            print(spec, &members, out);
+        }
+        Ok(true)
     }
 }
 

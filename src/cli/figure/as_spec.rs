@@ -1,13 +1,11 @@
-//! Runs a figure's members through the sweep runner ([`run_spec`]): the figure's plan as
-//! a sweep spec of one parameter set per member, so each member gets its own directory
-//! written atomically (member.json, the done marker), a rerun skips the members already
-//! done and redoes broken ones, and `grainbox merge` reads the members as any sweep's.
-
-use std::path::Path;
+//! A figure's plan as a sweep spec ([`spec`]), so the figure's members run through the
+//! sweep runner (`run_spec`): each member gets its own directory written atomically
+//! (member.json, the done marker), a rerun skips the members already done and redoes
+//! broken ones, `--plan`/`--member`/`--chunk` work as for a sweep, and `grainbox merge`
+//! reads the members as any sweep's.
 
 use super::members::Plan;
-use crate::cli::CliError;
-use crate::cli::sweep::{Selection, Spec, run_spec};
+use crate::cli::sweep::Spec;
 use grainbox_measure::fields::FieldConfig;
 
 /// The sweep spec of `plan`, named `figure`: one parameter set per member (labelled as
@@ -27,26 +25,6 @@ pub fn spec(figure: &str, plan: &Plan, config: FieldConfig) -> Spec {
         plan.time,
         config,
     )
-}
-
-/// Runs every member of `plan` that is not done yet into `dir/LABEL`, on `jobs` threads
-/// (default: one per core), with a progress report (members done, simulated time, ETA).
-pub fn run(
-    figure: &str,
-    plan: &Plan,
-    dir: &Path,
-    config: FieldConfig,
-    jobs: Option<usize>,
-) -> Result<(), CliError> {
-    let spec = spec(figure, plan, config);
-    run_spec(
-        &format!("grainbox figure {figure}"),
-        &spec,
-        dir,
-        Selection::All,
-        jobs,
-    )?;
-    Ok(())
 }
 
 #[cfg(test)]
