@@ -50,7 +50,8 @@ enum Command {
     /// plot; says which members are missing.
     Merge(sweep::merge::MergeArgs),
     /// Makes a figure of the paper (fig2, fig3, fig4): its runs, the picture, its numbers
-    /// and claims.csv (does each claim hold, at grainbox's error?).
+    /// and claims.csv (does each claim hold, at grainbox's error?). --plan lists its runs,
+    /// --member/--chunk run a part.
     Figure(figure::FigureArgs),
     /// Renders the app or one of its views headless to a PNG (wgpu; software GPU works).
     Snapshot(snapshot::SnapshotArgs),
