@@ -323,9 +323,9 @@ ensure_node_modules() {
 # --- Snakemake ------------------------------------------------------------------------------
 
 # The Snakemake that runs workflow/Snakefile in scripts/test, with the Slurm executor plugin
-# (whose profile, workflow/profiles/slurm, scripts/test dry-runs): from PyPI, pinned, into
-# a virtual environment of its own outside the repository (it outlives `cargo clean`),
-# once. Snakemake 9 needs Python 3.11 or newer.
+# (which runs the profile workflow/profiles/slurm there, on scripts/fake-slurm): from PyPI,
+# pinned, into a virtual environment of its own outside the repository (it outlives
+# `cargo clean`), once. Snakemake 9 needs Python 3.11 or newer.
 SNAKEMAKE_VERSION="9.27.2"
 SNAKEMAKE_SLURM_VERSION="2.8.0"
 SNAKEMAKE_VENV="${XDG_CACHE_HOME:-$HOME/.cache}/grainbox/snakemake-$SNAKEMAKE_VERSION-slurm-$SNAKEMAKE_SLURM_VERSION"
