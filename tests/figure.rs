@@ -184,13 +184,26 @@ fn fig4_has_a_line_per_g_eff_and_a_claim_per_line() {
     let (header, rows) = csv(&dir.join("fig4.csv"));
     assert_eq!(
         header,
-        "g_eff,v0_sq,runs,runs_with_two_rolls,width,width_se"
+        "g_eff,v0_sq,runs,runs_with_two_rolls,width,width_se,centre_width,centre_width_se"
     );
     assert_eq!(rows.len(), 4);
     assert!(
         rows[0].starts_with("3000,50000,") && rows[3].starts_with("9810,100000,"),
         "{rows:?}"
     );
+    // Where every run has two rolls, the roll centres lie near the walls (the rolls are
+    // ~20–40 mm wide here, in a 90 mm half box), within half the other width of it.
+    for row in &rows {
+        let f: Vec<&str> = row.split(',').collect();
+        if f[2] == f[3] {
+            let width: f64 = f[4].parse().expect("a width");
+            let centre: f64 = f[6].parse().expect("a centre width");
+            assert!(
+                centre > 0.0 && centre < 60.0 && (centre - width).abs() < 0.5 * width,
+                "{row}"
+            );
+        }
+    }
     let c = claims(&dir);
     assert_eq!(
         c.iter()

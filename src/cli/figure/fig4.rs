@@ -72,8 +72,10 @@ pub struct Point {
     pub g: f64,
     /// v0², mm²/s².
     pub v0sq: f64,
-    /// Roll width, mm.
+    /// Roll width, mm (grainbox's definition: where ⟨u_y⟩ changes sign).
     pub width: Estimate,
+    /// Roll width by the roll centres, mm (wall to the extremum of ψ).
+    pub centre: Estimate,
     /// Runs with two rolls, and runs.
     pub rolls: (usize, usize),
 }
@@ -94,22 +96,28 @@ pub fn finish(
             g: p.g_eff(),
             v0sq: p.v0_sq(),
             width: Estimate::of_runs(&runs.iter().map(|o| o.width()).collect::<Vec<_>>()),
+            centre: Estimate::of_runs(&runs.iter().map(|o| o.centre_width()).collect::<Vec<_>>()),
             rolls: (runs.iter().filter(|o| o.cells() == 2).count(), runs.len()),
         });
     }
     let mut csv = std::io::BufWriter::new(std::fs::File::create(out.dir.join("fig4.csv"))?);
-    writeln!(csv, "g_eff,v0_sq,runs,runs_with_two_rolls,width,width_se")?;
+    writeln!(
+        csv,
+        "g_eff,v0_sq,runs,runs_with_two_rolls,width,width_se,centre_width,centre_width_se"
+    )?;
     for p in &pts {
         // v0² comes back from the frequency with round-off: 9 significant digits.
         let v0sq = format!("{:.8e}", p.v0sq).parse::<f64>().unwrap_or(p.v0sq);
         writeln!(
             csv,
-            "{},{v0sq},{},{},{},{}",
+            "{},{v0sq},{},{},{},{},{},{}",
             p.g,
             p.rolls.1,
             p.rolls.0,
             number(p.width.value),
-            number(p.width.se)
+            number(p.width.se),
+            number(p.centre.value),
+            number(p.centre.se)
         )?;
     }
     csv.flush()?;
@@ -223,25 +231,31 @@ pub fn claims(lines: &[&[Point]]) -> Vec<Claim> {
     let top = lines.iter().map(|l| l.len()).min().unwrap_or(0);
     if top >= 1 && lines.len() >= 3 {
         let high = at(top - 1);
-        out.push(non_monotonic(&high));
+        out.push(non_monotonic(&high, |p| p.width, ""));
+        out.push(non_monotonic(
+            &high,
+            |p| p.centre,
+            " (width by the roll centres)",
+        ));
     }
     out
 }
 
-/// The claim that at the largest v0² the width first grows with g_eff and then falls:
-/// its maximum over g_eff lies inside the range, above both ends.
-fn non_monotonic(high: &[Point]) -> Claim {
+/// The claim that at the largest v0² the width (`width` of a point: one definition of it,
+/// named by `which`) first grows with g_eff and then falls: its maximum over g_eff lies
+/// inside the range, above both ends.
+fn non_monotonic(high: &[Point], width: fn(&Point) -> Estimate, which: &str) -> Claim {
     let n = high.len();
     let k = (0..n)
-        .max_by(|&a, &b| high[a].width.value.total_cmp(&high[b].width.value))
+        .max_by(|&a, &b| width(&high[a]).value.total_cmp(&width(&high[b]).value))
         .unwrap_or(0);
-    let peak = high[k].width;
-    let (first, last) = (peak.minus(high[0].width), peak.minus(high[n - 1].width));
+    let peak = width(&high[k]);
+    let (first, last) = (peak.minus(width(&high[0])), peak.minus(width(&high[n - 1])));
     let (measured, verdict, basis) = if k == 0 || k == n - 1 {
         // The maximum is at an end: the claim fails when the next point in falls
         // significantly below it (the curve starts out monotonic).
         let inner = if k == 0 { 1 } else { n - 2 };
-        let d = peak.minus(high[inner].width);
+        let d = peak.minus(width(&high[inner]));
         let v = match Verdict::positive(d) {
             Verdict::Holds => Verdict::Fails,
             _ => Verdict::Undecided,
@@ -276,7 +290,7 @@ fn non_monotonic(high: &[Point]) -> Claim {
     Claim {
         figure: "fig4",
         claim: format!(
-            "at high v0² ({} mm²/s²) the width is non-monotonic in g_eff: it first grows, then falls",
+            "at high v0² ({} mm²/s²) the width is non-monotonic in g_eff: it first grows, then falls{which}",
             format_value(high[0].v0sq)
         ),
         quantity: "the width's maximum over g_eff minus the larger of the two end values, mm (or, with the maximum at an end, minus its neighbour)".into(),
@@ -302,6 +316,11 @@ mod tests {
                         g: 100.0 * (k + 1) as f64,
                         v0sq: 1e5 * (j + 1) as f64,
                         width: Estimate {
+                            value: w,
+                            se,
+                            runs: 1,
+                        },
+                        centre: Estimate {
                             value: w,
                             se,
                             runs: 1,
@@ -339,7 +358,7 @@ mod tests {
             verdicts(&paper, "falls monotonically"),
             vec![Verdict::Holds]
         );
-        assert_eq!(verdicts(&paper, "non-monotonic"), vec![Verdict::Holds]);
+        assert_eq!(verdicts(&paper, "non-monotonic"), vec![Verdict::Holds; 2]);
         // grainbox at the paper's defaults: the width falls with g at every v0².
         let falling = lines(
             &[
@@ -349,7 +368,15 @@ mod tests {
             ],
             2.0,
         );
-        assert_eq!(verdicts(&falling, "non-monotonic"), vec![Verdict::Fails]);
+        assert_eq!(verdicts(&falling, "non-monotonic"), vec![Verdict::Fails; 2]);
+        // Each definition is judged on its own numbers: roll centres that peak at the
+        // middle g_eff make that claim hold while the other width still falls.
+        let mut centres_peak = falling.clone();
+        centres_peak[0][3].centre.value = 100.0;
+        assert_eq!(
+            verdicts(&centres_peak, "non-monotonic"),
+            vec![Verdict::Fails, Verdict::Holds]
+        );
         // A line that does not grow fails its claim.
         let flat = lines(&[[80.0, 80.0, 81.0, 79.0], [70.0, 95.0, 110.0, 120.0]], 2.0);
         assert_eq!(verdicts(&flat, "grows with v0²")[0], Verdict::Undecided);

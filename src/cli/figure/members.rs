@@ -95,6 +95,19 @@ impl Outcome {
         (self.conv("cell_width"), self.conv("cell_width_err"))
     }
 
+    /// (roll width by the roll centres, NaN), mm: the mean over the two rolls of the
+    /// horizontal distance from the nearer side wall to the roll's centre (the extremum of
+    /// ψ), the other definition of docs/paper.md; NaN unless there are exactly two rolls.
+    /// A run gives no error of its own for it: the seeds' scatter is its error.
+    pub fn centre_width(&self) -> (f64, f64) {
+        let c = &self.summary["convection"]["roll_centres"];
+        let x = |k: usize| c[k][0].as_f64().unwrap_or(f64::NAN);
+        if self.cells() != 2 || c.as_array().map_or(0, Vec::len) != 2 {
+            return (f64::NAN, f64::NAN);
+        }
+        ((x(0) + (self.member.params.lx - x(1))) / 2.0, f64::NAN)
+    }
+
     /// (intensity, its standard error), mm/s.
     pub fn intensity(&self) -> (f64, f64) {
         (self.conv("intensity"), self.conv("intensity_err"))
