@@ -244,8 +244,40 @@ pub fn claims(lines: &[&[Point]]) -> Vec<Claim> {
 /// The claim that at the largest v0² the width (`width` of a point: one definition of it,
 /// named by `which`) first grows with g_eff and then falls: its maximum over g_eff lies
 /// inside the range, above both ends.
-fn non_monotonic(high: &[Point], width: fn(&Point) -> Estimate, which: &str) -> Claim {
+fn non_monotonic(all: &[Point], width: fn(&Point) -> Estimate, which: &str) -> Claim {
+    let claim = format!(
+        "at high v0² ({} mm²/s²) the width is non-monotonic in g_eff: it first grows, then falls{which}",
+        format_value(all.first().map_or(f64::NAN, |p| p.v0sq))
+    );
+    let quantity = "the width's maximum over g_eff minus the larger of the two end values, mm (or, with the maximum at an end, minus its neighbour)".to_string();
+    // Only the g_eff with rolls have a width; a curve needs three of them.
+    let high: Vec<Point> = all
+        .iter()
+        .copied()
+        .filter(|p| width(p).value.is_finite())
+        .collect();
     let n = high.len();
+    let without = all.len() - n;
+    let no_rolls = if without == 0 {
+        String::new()
+    } else {
+        let gs: Vec<String> = all
+            .iter()
+            .filter(|p| !width(p).value.is_finite())
+            .map(|p| format_value(p.g))
+            .collect();
+        format!("; no rolls at g_eff = {} mm/s²", gs.join(", "))
+    };
+    if n < 3 {
+        return Claim {
+            figure: "fig4",
+            claim,
+            quantity,
+            measured: Estimate::NONE,
+            verdict: Verdict::Undecided,
+            basis: format!("only {n} of {} g_eff have rolls{no_rolls}", all.len()),
+        };
+    }
     let k = (0..n)
         .max_by(|&a, &b| width(&high[a]).value.total_cmp(&width(&high[b]).value))
         .unwrap_or(0);
@@ -289,14 +321,11 @@ fn non_monotonic(high: &[Point], width: fn(&Point) -> Estimate, which: &str) -> 
     };
     Claim {
         figure: "fig4",
-        claim: format!(
-            "at high v0² ({} mm²/s²) the width is non-monotonic in g_eff: it first grows, then falls{which}",
-            format_value(high[0].v0sq)
-        ),
-        quantity: "the width's maximum over g_eff minus the larger of the two end values, mm (or, with the maximum at an end, minus its neighbour)".into(),
+        claim,
+        quantity,
         measured,
         verdict,
-        basis,
+        basis: basis + &no_rolls,
     }
 }
 
@@ -377,6 +406,19 @@ mod tests {
             verdicts(&centres_peak, "non-monotonic"),
             vec![Verdict::Fails, Verdict::Holds]
         );
+        // A g_eff without rolls has no width: the curve is judged on the others, and two
+        // are too few to decide.
+        let mut gone = paper.clone();
+        gone[0][3].width.value = f64::NAN;
+        assert_eq!(verdicts(&gone, "non-monotonic")[0], Verdict::Undecided);
+        let mut four = paper.clone();
+        four.push(four[2].clone());
+        for p in &mut four[3] {
+            p.g = 50.0;
+            p.width.value = f64::NAN;
+        }
+        four.rotate_right(1);
+        assert_eq!(verdicts(&four, "non-monotonic")[0], Verdict::Holds);
         // A line that does not grow fails its claim.
         let flat = lines(&[[80.0, 80.0, 81.0, 79.0], [70.0, 95.0, 110.0, 120.0]], 2.0);
         assert_eq!(verdicts(&flat, "grows with v0²")[0], Verdict::Undecided);
