@@ -1,10 +1,12 @@
 //! `grainbox figure fig2|fig3|fig4`: one command per figure of the paper. It runs the
-//! members the figure needs (in parallel, seeded; a member already done in `--out` is not
-//! run again), draws the figure in the paper's layout, writes a CSV of every number drawn
-//! and `claims.csv` (one row per claim of the paper: what grainbox measured for it, with
-//! its error, and whether the claim holds at that error), and `figure.json` (the run's
-//! settings, cost and the panels' places in the picture).
+//! members the figure needs (in parallel, seeded, through the sweep runner: a member
+//! already done in `--out` is not run again, a broken one is redone), draws the figure in
+//! the paper's layout, writes a CSV of every number drawn and `claims.csv` (one row per
+//! claim of the paper: what grainbox measured for it, with its error, and whether the
+//! claim holds at that error), and `figure.json` (the run's settings, cost, build and the
+//! panels' places in the picture).
 
+mod as_spec;
 mod claims;
 mod estimate;
 mod fig2;
@@ -12,7 +14,6 @@ mod fig3;
 mod fig4;
 mod layout;
 mod members;
-mod run;
 
 use std::cell::RefCell;
 use std::path::PathBuf;
@@ -22,9 +23,17 @@ use clap::{Args, ValueEnum};
 use serde_json::json;
 
 use super::CliError;
-use super::args::{self, FieldFlags, Setting, apply};
+use super::args::{self, MemberFlags, Setting, apply};
+use super::sweep::{PartFlags, Selection, run_spec};
 use grainbox_core::{ParamKey, SimParams};
+use grainbox_measure::fields::FieldConfig;
 use members::Plan;
+
+/// What a figure runs without `--seeds`, `--seed`, `--warmup` and `--time` (the end of
+/// `grainbox figure --help`).
+const FIGURE_DEFAULTS: &str = "A figure's own defaults: --seed 1; --warmup 30 s quick, 50 s \
+full; --time 100 s quick, 400 s full (fig4 full: 300 s); --seeds 2 quick, 4 full (fig4: 1 \
+quick, 3 full).";
 
 /// Which figure of the paper.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -50,6 +59,7 @@ impl Which {
 
 /// Flags of `grainbox figure`.
 #[derive(Args, Debug)]
+#[command(after_help = FIGURE_DEFAULTS)]
 pub struct FigureArgs {
     /// The figure.
     #[arg(value_enum)]
@@ -77,25 +87,18 @@ pub struct FigureArgs {
     /// Seeded runs per point [default: 2 quick, 4 full; fig4: 1 quick, 3 full].
     #[arg(long, value_parser = args::at_least_one)]
     pub seeds: Option<usize>,
-    /// Base seed; member k uses seed + k.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// Simulated warm-up of each run, s [default: 30 quick, 50 full].
-    #[arg(long, value_parser = args::non_negative)]
-    pub warmup: Option<f64>,
-    /// Simulated averaging time of each run, s [default: 100 quick, 400 full; fig4
-    /// full: 300].
-    #[arg(long, value_parser = args::positive)]
-    pub time: Option<f64>,
-    /// The fields' cells and sampling interval.
+    /// Each member's seed, warm-up, time and fields, and the worker threads. A figure's
+    /// own: seed 1; warm-up 30 s quick, 50 s full; time 100 s quick, 400 s full (fig4
+    /// full: 300 s); default fields.
     #[command(flatten)]
-    pub fields: FieldFlags,
-    /// Worker threads (default: one per core).
-    #[arg(long, value_parser = args::at_least_one)]
-    pub jobs: Option<usize>,
+    pub run: MemberFlags,
+    /// --plan lists the figure's members, --member and --chunk run a part of them (for
+    /// batch schedulers); the figure is drawn when all are done.
+    #[command(flatten)]
+    pub part: PartFlags,
     /// Output directory (created if missing); the members go to `DIR/members/`.
-    #[arg(long)]
-    pub out: PathBuf,
+    #[arg(long, required_unless_present = "plan")]
+    pub out: Option<PathBuf>,
 }
 
 impl FigureArgs {
@@ -156,20 +159,32 @@ pub fn figure(args: &FigureArgs) -> Result<(), CliError> {
     };
     let (seeds, warmup, time) = (
         args.seeds.unwrap_or(seeds),
-        args.warmup.unwrap_or(warmup),
-        args.time.unwrap_or(time),
+        args.run.warmup.unwrap_or(warmup),
+        args.run.time.unwrap_or(time),
     );
     let (points, per_line) = match which {
         Which::Fig2 => (fig2::points(args)?, 0),
         Which::Fig3 => (fig3::points(args)?, 0),
         Which::Fig4 => fig4::points(args)?,
     };
-    let plan = Plan::new(&points, seeds, args.seed, warmup, time);
+    let plan = Plan::new(&points, seeds, args.run.seed.unwrap_or(1), warmup, time);
+    let spec = as_spec::spec(
+        which.name(),
+        &plan,
+        args.run.fields.config_or(FieldConfig::default()),
+    );
+    let select = args.part.selection(&spec)?;
+    let members_in = args.out.as_ref().map(|d| d.join("members"));
+    if args.part.show_plan(&spec, members_in.as_deref())? {
+        return Ok(());
+    }
+    let (Some(dir), Some(members)) = (&args.out, members_in) else {
+        return Err(CliError::BadInput("--out DIR is required".into()));
+    };
     let out = Output {
-        dir: args.out.clone(),
+        dir: dir.clone(),
         placed: RefCell::new(Vec::new()),
     };
-    let members = out.dir.join("members");
     let clock = Instant::now();
     eprintln!(
         "grainbox figure {}: {} points × {seeds} seeds = {} runs of {warmup} + {time} simulated s",
@@ -177,13 +192,18 @@ pub fn figure(args: &FigureArgs) -> Result<(), CliError> {
         points.len(),
         plan.members.len()
     );
-    run::run(
-        which.name(),
-        &plan,
-        &members,
-        args.fields.config(),
-        args.jobs,
-    )?;
+    let what = format!("grainbox figure {}", which.name());
+    let ran = run_spec(&what, &spec, &members, select, args.run.jobs)?;
+    if select != Selection::All {
+        eprintln!(
+            "{what}: {} of {} members done in {}; the same command without --member or \
+             --chunk draws the figure when all are there",
+            ran.len(),
+            spec.len(),
+            members.display()
+        );
+        return Ok(());
+    }
     let outcomes = members::load(&members, &plan)?;
     let claims = match which {
         Which::Fig2 => fig2::finish(&out, &outcomes)?,
@@ -209,7 +229,8 @@ pub fn figure(args: &FigureArgs) -> Result<(), CliError> {
         "member_wall_s": cost.0,
         "events": cost.1,
         "pictures": *out.placed.borrow(),
-        "version": env!("CARGO_PKG_VERSION"),
+        "version": crate::cli::sweep::member_dir::VERSION,
+        "commit": crate::cli::sweep::member_dir::COMMIT,
     });
     let text = serde_json::to_string_pretty(&summary).map_err(|e| CliError::Io(e.to_string()))?;
     std::fs::write(out.dir.join("figure.json"), text + "\n")?;
