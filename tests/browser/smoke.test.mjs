@@ -67,12 +67,13 @@ async function liveRegion(app, timeout = 5_000) {
         role: live?.getAttribute('role') ?? null,
         live: live?.getAttribute('aria-live') ?? null,
         summary: summary?.textContent ?? null,
-        announce: JSON.parse(window.grainbox.status()).announce,
+        // status() is null while a frame holds the session: then read again.
+        announce: JSON.parse(window.grainbox.status() ?? '{"announce": null}').announce,
       };
     });
   const end = Date.now() + timeout;
   let r = await read();
-  while (r.text !== r.announce && Date.now() < end) {
+  while ((r.announce === null || r.text !== r.announce) && Date.now() < end) {
     await new Promise((done) => setTimeout(done, 100));
     r = await read();
   }
