@@ -115,7 +115,10 @@ impl Simulation {
     /// Sets one parameter while running (on top of a change still waiting, if any); on
     /// error nothing changes. Text becomes a value at the edges ([`crate::Setting::parse`]).
     pub fn set(&mut self, key: ParamKey, value: impl Into<ParamValue>) -> Result<(), ParamError> {
-        let mut p = self.pending_change.map_or(self.params, |c| c.params);
+        let mut p = self
+            .systems
+            .pending_change
+            .map_or(self.params, |c| c.params);
         p.set_value(key, value.into())?;
         self.set_params(p)
     }
@@ -123,18 +126,17 @@ impl Simulation {
     /// Changes parameters while running; on error nothing changes.
     pub fn set_params(&mut self, p: SimParams) -> Result<(), ParamError> {
         p.validate()?;
-        if p == self.params && self.pending_change.is_none() {
+        if p == self.params && self.systems.pending_change.is_none() {
             return Ok(());
         }
         // A piston that would have to jump up into the disks waits for a safe moment.
         if let Some(change) = PendingChange::needed(self.effects.base(), &p, self.now) {
             // Check everything else now, so that a refusal is immediate.
             self.check(&p)?;
-            self.pending_change = Some(change);
+            self.systems.pending_change = Some(change);
             return Ok(());
         }
         let mut next = self.clone();
-        next.pending_change = None;
         next.apply(p).map_err(|e| self.blame(&p, e))?;
         *self = next;
         Ok(())
@@ -143,7 +145,6 @@ impl Simulation {
     /// Whether `p` could be applied now (disks fit), without changing anything.
     fn check(&self, p: &SimParams) -> Result<(), ParamError> {
         let mut probe = self.clone();
-        probe.pending_change = None;
         probe.apply(*p).map_err(|e| self.blame(p, e))
     }
 
@@ -175,7 +176,7 @@ impl Simulation {
     }
 
     /// Applies `p` in place; on error `self` is left half-changed, so callers work on a
-    /// clone.
+    /// clone. The rebuild restarts every system: a change that was waiting is superseded.
     fn apply(&mut self, p: SimParams) -> Result<(), ParamError> {
         self.sync_all();
         // Disks at rest take off with the base's velocity: the base may change under them.

@@ -15,7 +15,8 @@ pub struct EventCounters {
     pub cell: u64,
     /// Predicted events found stale when they came up (a partner had changed).
     pub stale: u64,
-    /// System events (friction ticks, deferred parameter changes, time-origin shifts).
+    /// System events ([`crate::effects::Systems`]: deferred parameter changes, releases of
+    /// the disks at rest by the piston, friction ticks) and time-origin shifts.
     pub system: u64,
 }
 

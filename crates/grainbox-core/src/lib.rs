@@ -16,8 +16,9 @@
 //! - **locals**, one file each: the side walls (α_w), the top wall, the base (thermal
 //!   wall, piston or elastic floor); the scheduler loops over a scene's list of them;
 //! - a **global**: the cell grid ([`cells`]), whose crossings are events;
-//! - **systems** on their own clock: the friction ticker, deferred piston changes, and
-//!   the caller's [`Sampler`]s.
+//! - **systems** on their own clock, one file each ([`effects::systems`] registers them):
+//!   deferred piston changes, the piston leaving disks at rest behind, the friction
+//!   ticker; and the caller's [`Sampler`]s.
 //!
 //! Every disk has one pending event in a calendar queue ([`calendar`]); events predicted
 //! against a partner that has since changed are discarded lazily by collision counters.

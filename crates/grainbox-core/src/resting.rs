@@ -23,8 +23,9 @@
 //!   disk is knocked off and the two collide as usual (Newton's cradle).
 //! - **Leaving rest.** A faster impact, or a wall it rides into, sets it flying again,
 //!   and with it every disk at rest that it held up, and so on up the pile. A piston
-//!   that decelerates faster than g by [`HOLD_PUSH`]·g (only when Γ > 1) leaves all of
-//!   them behind at that moment.
+//!   that decelerates faster than g by [`crate::effects::HOLD_PUSH`]·g (only when
+//!   Γ > 1) leaves all of them behind at that moment (the system
+//!   [`crate::effects::PistonRelease`]).
 //! - **The hop guard.** A slow contact that gravity presses shut but whose supports do
 //!   not hold the disk (a leaning wall alone, the top of another disk) leaves with at
 //!   least the hop speed: a hop of at least tc (or 2·v_el/g), so the disk slides off in
@@ -38,8 +39,7 @@
 //! the pile every period, cost what the flying disks cost.
 
 use crate::cells::NONE;
-use crate::dynamics::NEVER;
-use crate::effects::{HOLD_PUSH, LocalKind, RestContact, Support};
+use crate::effects::{LocalKind, RestContact, Support};
 use crate::geometry::SIGMA;
 use crate::simulation::Simulation;
 
@@ -752,21 +752,9 @@ impl Simulation {
             obs.rest(y_frame, riding);
         }
         if self.n_resting == 1 {
-            self.release_next = self.next_release();
-        }
-    }
-
-    /// Local time at which the piston next leaves the disks at rest on it behind: when it
-    /// decelerates faster than gravity by [`HOLD_PUSH`]·g, so that the disks it leaves,
-    /// moving with it, draw away from it at once (at exactly g the two accelerations agree
-    /// to their round-off, and the contact search could see the disk pressed on still).
-    fn next_release(&self) -> f64 {
-        match self.effects.base().and_then(|b| b.piston()) {
-            Some(p) => {
-                let h = p.release_height(self.effects.gravity) * (1.0 + HOLD_PUSH);
-                p.next_pass(h, true, self.now)
-            }
-            None => NEVER,
+            self.systems
+                .piston_release
+                .first_at_rest(&self.effects, self.now);
         }
     }
 
@@ -792,7 +780,7 @@ impl Simulation {
             obs.take_off(y_frame, riding);
         }
         if self.n_resting == 0 {
-            self.release_next = NEVER;
+            self.systems.piston_release.none_at_rest();
         }
     }
 

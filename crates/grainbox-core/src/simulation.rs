@@ -6,7 +6,7 @@ use crate::counters::EventCounters;
 use crate::disk::{CellSide, Disk, EventKind, NextEvent};
 use crate::drag_frame::DragFrame;
 use crate::dynamics::NEVER;
-use crate::effects::{Effects, LocalKind, PendingChange, PerLocalKind, Touch};
+use crate::effects::{Effects, LocalKind, PerLocalKind, Systems, Touch};
 use crate::geometry::{BoxGeometry, RADIUS};
 use crate::observables::Observables;
 use crate::params::{ParamError, ParamKey, SimParams};
@@ -102,19 +102,14 @@ pub struct Simulation {
     pub(super) counters: EventCounters,
     pub(super) impulses: Impulses,
     pub(super) observables: Option<Observables>,
-    /// Local time of the next tick of a time-stepped friction.
-    pub(super) friction_next: f64,
-    /// A change waiting for the piston to reach a safe height.
-    pub(super) pending_change: Option<PendingChange>,
+    /// The effects on their own clock (`effects/systems/`).
+    pub(super) systems: Systems,
     /// Incremented at every parameter change (samplers restart their averages).
     pub(super) generation: u64,
     /// Whether each disk is at rest on the base (`resting.rs`).
     pub(super) resting: Vec<bool>,
     /// How many are.
     pub(super) n_resting: usize,
-    /// Local time at which the piston next leaves the disks at rest on it behind (∞: none
-    /// at rest, or a piston that never does).
-    pub(super) release_next: f64,
     /// What the stall detector found, if it stopped a run.
     pub(super) stall: Option<Stall>,
     /// The stall detector's counts, carried from one run to the next.
@@ -148,12 +143,10 @@ impl Simulation {
             counters: EventCounters::default(),
             impulses: Impulses::default(),
             observables: None,
-            friction_next: NEVER,
-            pending_change: None,
+            systems: Systems::start(&effects, 0.0),
             generation: 0,
             resting: Vec::new(),
             n_resting: 0,
-            release_next: NEVER,
             stall: None,
             watch: StallWatch::new(0.0, 0),
             drag_frame: DragFrame::default(),
@@ -209,7 +202,7 @@ impl Simulation {
         debug_assert_eq!(self.n_resting, 0, "rebuild with disks at rest");
         self.resting = vec![false; self.disks.len()];
         self.n_resting = 0;
-        self.release_next = NEVER;
+        self.systems = Systems::start(&self.effects, self.now);
         self.stall = None;
         self.watch = StallWatch::new(self.now, self.disks.len());
         self.grid = CellGrid::new(&self.geom, self.base_density(), &self.effects.locals);
@@ -230,10 +223,6 @@ impl Simulation {
             self.queue.set_lazy(i, e.time());
         }
         self.queue.rebuild();
-        self.friction_next = match self.effects.friction.and_then(|f| f.tick_interval()) {
-            Some(dt) => self.now + dt,
-            None => NEVER,
-        };
         if let Some(obs) = self.observables {
             self.remeasure(obs);
         }
@@ -395,10 +384,7 @@ impl Simulation {
         let mut t_sample = sampler.next_sample_time() - self.epoch;
         loop {
             let (i, t) = self.queue.min();
-            let t_system = self
-                .friction_next
-                .min(self.pending_change_time())
-                .min(self.release_next);
+            let t_system = self.systems.next_time(&self.effects, self.now);
             let t_first = t.min(t_system).min(t_sample);
             if t_first > end {
                 self.advance_clock(end);
@@ -636,36 +622,12 @@ impl Simulation {
         self.impulses.given[kind] += vy - d.vy;
     }
 
-    /// Local time the pending change is due (∞ when there is none).
-    #[inline(always)]
-    fn pending_change_time(&self) -> f64 {
-        match &self.pending_change {
-            Some(change) => change.due_time(self.effects.base(), self.now),
-            None => NEVER,
-        }
-    }
-
-    /// Runs the system event that is due: the pending change if it is, else the piston
-    /// leaving the disks at rest behind, else a tick of time-stepped friction.
+    /// Runs the system event that is due: the first system that is, in their
+    /// registration order (`effects/systems/mod.rs`): a pending change, then the piston
+    /// leaving the disks at rest behind, then a tick of time-stepped friction.
     fn run_system(&mut self) {
         self.counters.system += 1;
-        if let Some(change) = self.pending_change
-            && self.pending_change_time() <= self.now
-        {
-            self.pending_change = None;
-            self.apply_now(change.params);
-            return;
-        }
-        if self.release_next <= self.now {
-            self.release_all();
-            return;
-        }
-        if let Some(f) = self.effects.friction
-            && let Some(dt) = f.tick_interval()
-        {
-            f.tick(self);
-            self.friction_next = self.now + dt;
-        }
+        Systems::run_due(self);
     }
 
     /// A system changes every velocity at once to `f(vx, vy)`: all disks in flight are
@@ -703,8 +665,7 @@ impl Simulation {
             e.t -= shift;
             e.cross_t -= shift;
         }
-        self.friction_next -= shift;
-        self.release_next -= shift;
+        self.systems.rebase(shift);
         for local in self.effects.locals.iter_mut() {
             local.rebase(shift);
         }

@@ -6,9 +6,8 @@
 //! - **time-stepped** (`friction_dt` > 0): the paper's time-discretized MD, kept for
 //!   comparison and as an accuracy knob: flights stay parabolas and every `dt` a system
 //!   event multiplies all velocities by exp(−γ·dt) and re-predicts every disk (first
-//!   order in γ·dt, and costly).
-
-use crate::Simulation;
+//!   order in γ·dt, and costly): the system [`crate::effects::FrictionTicker`]
+//!   (`systems/friction_ticker.rs`).
 
 /// How friction runs.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -56,22 +55,6 @@ impl Friction {
         match *self {
             Self::Exact { gamma } => gamma,
             Self::Stepped { .. } => 0.0,
-        }
-    }
-
-    /// The tick, s (`None` when exact).
-    pub fn tick_interval(&self) -> Option<f64> {
-        match *self {
-            Self::Exact { .. } => None,
-            Self::Stepped { dt, .. } => Some(dt),
-        }
-    }
-
-    /// One tick at the current time: every velocity is multiplied by exp(−γ·dt) (a
-    /// stepped friction only; exact friction has no ticks).
-    pub(crate) fn tick(&self, sim: &mut Simulation) {
-        if let Self::Stepped { factor, .. } = *self {
-            sim.change_all_velocities(|vx, vy| (vx * factor, vy * factor));
         }
     }
 }

@@ -13,8 +13,11 @@
 //!   thermal wall, [`Piston`] in `piston.rs`, or elastic floor). The scene's list is
 //!   [`Locals`], built in [`Effects::new`]; each cell of the grid knows which of them a
 //!   disk in it can reach.
-//! - **systems** on their own clock: a [`PendingChange`] waiting for the piston
-//!   (`pending_change.rs`), and the time-stepped [`Friction`] when asked for;
+//! - **systems** on their own clock ([`systems`] registers them): a [`PendingChange`]
+//!   waiting for the piston (`pending_change.rs`), the [`PistonRelease`] of the disks at
+//!   rest on it (`piston_release.rs`), and the [`FrictionTicker`] of a time-stepped
+//!   [`Friction`] (`friction_ticker.rs`), all in `systems/`; the simulation holds them as
+//!   [`Systems`];
 //! - the **flight** between events ([`crate::flight::Flight`]): a parabola, or the
 //!   closed-form flight under linear drag when [`Friction`] is exact (`friction.rs`).
 //!
@@ -43,10 +46,10 @@ mod disk_disk;
 mod friction;
 mod guard;
 pub mod local;
-mod pending_change;
 mod piston;
 mod restitution;
 mod side_wall;
+pub mod systems;
 mod top_wall;
 
 pub use base::{Base, HOLD_PUSH};
@@ -57,10 +60,10 @@ pub use local::{
     Bounce, Local, LocalEffect, LocalKind, Locals, MAX_LOCALS, PerLocalKind, RestContact, Slot,
     Support, Touch,
 };
-pub use pending_change::PendingChange;
 pub use piston::{PISTON_STEPS, PISTON_TOLERANCE, Piston};
 pub use restitution::Restitution;
 pub use side_wall::SideWall;
+pub use systems::{FrictionTicker, PendingChange, PistonRelease, SystemEffect, Systems};
 pub use top_wall::TopWall;
 
 use crate::flight::Flight;

@@ -1,9 +1,13 @@
 //! A parameter change that has to wait: a piston low in its stroke cannot jump up into
 //! the disks (a smaller amplitude, or a switch to a flat base at y = 0), so the change
 //! waits until the piston has risen to the height the new base needs — less than one
-//! period. A system on its own clock: [`PendingChange::due_time`].
+//! period. A system on its own clock: at most one change waits (`Option<PendingChange>`);
+//! it is due at [`PendingChange::due_time`], and applying it rebuilds the simulation.
 
-use super::base::Base;
+use super::SystemEffect;
+use crate::Simulation;
+use crate::dynamics::NEVER;
+use crate::effects::{Base, Effects};
 use crate::params::{BaseModel, SimParams};
 
 /// A change waiting for the piston.
@@ -53,4 +57,31 @@ impl PendingChange {
             _ => now,
         }
     }
+}
+
+impl SystemEffect for Option<PendingChange> {
+    /// No change waits in a freshly built simulation (a new parameter set supersedes one
+    /// that was waiting).
+    fn start(_effects: &Effects, _now: f64) -> Self {
+        None
+    }
+
+    /// Recomputed at every event from the piston's phase (not held), as the piston moves.
+    #[inline(always)]
+    fn next_time(&self, effects: &Effects, now: f64) -> f64 {
+        match self {
+            Some(change) => change.due_time(effects.base(), now),
+            None => NEVER,
+        }
+    }
+
+    fn run(self, sim: &mut Simulation) {
+        if let Some(change) = self {
+            sim.systems.pending_change = None;
+            sim.apply_now(change.params);
+        }
+    }
+
+    /// Nothing to move: its time follows the piston's phase, which the base keeps.
+    fn rebase(&mut self, _shift: f64) {}
 }
