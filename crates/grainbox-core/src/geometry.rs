@@ -38,16 +38,16 @@ impl Plane {
         )
     }
 
-    /// Time from local time `now` until a disk that moves up and down with the piston,
-    /// centred at `x` mm and `y_frame` mm above the piston's surface, touches the plane,
-    /// s: when the piston passes the height that brings the disk there, moving towards
-    /// the plane ([`crate::dynamics::NEVER`] for a vertical plane, or one it never
+    /// Time from local time `now` until a disk that moves up and down with the base
+    /// (a piston), centred at `x` mm and `y_frame` mm above its surface, touches the
+    /// plane, s: when the base passes the height that brings the disk there, moving
+    /// towards the plane ([`crate::dynamics::NEVER`] for a vertical plane, or one it never
     /// reaches).
     pub fn carried_contact_time(
         &self,
         x: f64,
         y_frame: f64,
-        piston: &crate::effects::Piston,
+        base: &crate::effects::Base,
         now: f64,
     ) -> f64 {
         if self.ny == 0.0 {
@@ -55,7 +55,7 @@ impl Plane {
         }
         // distance − R = 0 where nx·x + ny·(y_frame + y_p) + c = R.
         let level = (RADIUS - self.nx * x - self.c) / self.ny - y_frame;
-        piston.next_pass(level, self.ny < 0.0, now) - now
+        base.next_pass(level, self.ny < 0.0, now) - now
     }
 
     /// The same plane moved inwards by `d` mm.

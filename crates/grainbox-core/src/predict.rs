@@ -104,21 +104,21 @@ impl Simulation {
         (self.now + drag::t_of_tau(gamma, best), side)
     }
 
-    /// When disk `d`, at rest on the base, leaves its cell: only a disk riding the piston
-    /// moves, up and down through the row's edges.
+    /// When disk `d`, at rest on the base, leaves its cell: only a disk riding a moving
+    /// base (a piston) moves, up and down through the row's edges.
     fn resting_crossing(&self, d: &Disk) -> (f64, CellSide) {
-        let Some(piston) = self.effects.base().and_then(|b| b.piston()) else {
+        let Some(base) = self.effects.base().filter(|b| b.carries_resting()) else {
             return (NEVER, CellSide::Up);
         };
         let (_, cy) = self.grid.coords(d.cell as usize);
         let (y_lo, y_hi) = self.grid.row_span(cy);
         let up = if y_hi < f64::INFINITY {
-            piston.next_pass(y_hi - d.y, true, self.now)
+            base.next_pass(y_hi - d.y, true, self.now)
         } else {
             NEVER
         };
         let down = if y_lo > f64::NEG_INFINITY {
-            piston.next_pass(y_lo - d.y, false, self.now)
+            base.next_pass(y_lo - d.y, false, self.now)
         } else {
             NEVER
         };
@@ -149,16 +149,16 @@ impl Simulation {
         });
     }
 
-    /// Lowers `e` to disk `d`'s (at rest, riding the piston) earliest contact with a
+    /// Lowers `e` to disk `d`'s (at rest, riding a moving base) earliest contact with a
     /// local it moves towards.
     fn resting_locals(&self, d: &Disk, e: &mut NextEvent) {
-        let Some(piston) = self.effects.base().and_then(|b| b.piston()) else {
+        let Some(base) = self.effects.base().filter(|b| b.carries_resting()) else {
             return;
         };
         let near = self.grid.near[d.cell as usize];
         let now = self.now;
         self.effects.locals.for_each_near(near, |k, local| {
-            let dt = local.carried_contact_time(d.x, d.y, piston, now);
+            let dt = local.carried_contact_time(d.x, d.y, base, now);
             if now + dt < e.t {
                 e.t = now + dt;
                 e.kind = EventKind::Local(Slot::new(k));

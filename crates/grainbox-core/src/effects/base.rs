@@ -6,7 +6,7 @@ use super::local::{Bounce, LocalEffect, RestContact, Support, Touch};
 use super::piston::{PISTON_TOLERANCE, Piston};
 use super::restitution::Restitution;
 use crate::disk::Disk;
-use crate::dynamics::closes;
+use crate::dynamics::{NEVER, closes};
 use crate::flight::Flight;
 use crate::geometry::{Plane, RADIUS, Rect};
 use crate::params::{BaseModel, SimParams};
@@ -88,6 +88,40 @@ impl Base {
         match self {
             Self::Piston(piston) => Some(piston),
             _ => None,
+        }
+    }
+
+    /// Whether the surface moves, carrying the disks at rest on it up and down (a
+    /// piston); disks at rest on a fixed floor stay where they are.
+    #[inline]
+    pub fn carries_resting(&self) -> bool {
+        matches!(self, Self::Piston(_))
+    }
+
+    /// Local time of the next moment at or after `now` (s) at which the surface passes
+    /// height `h` (mm) moving up (`rising`) or down, s; [`NEVER`] for a
+    /// surface that does not move or does not pass `h`. A disk at rest at `y_frame` mm
+    /// above the surface reaches height y when the surface passes y − `y_frame`.
+    #[inline]
+    pub fn next_pass(&self, h: f64, rising: bool, now: f64) -> f64 {
+        match self {
+            Self::Piston(piston) => piston.next_pass(h, rising, now),
+            _ => NEVER,
+        }
+    }
+
+    /// Local time at or after `now` (s) at which the surface next leaves the disks at
+    /// rest on it behind under gravity `g` (mm/s²), s: when it decelerates faster than g
+    /// by [`HOLD_PUSH`]·g, so that the disks it leaves, moving with it, draw away from it
+    /// at once (at exactly g the two accelerations agree to their round-off, and the
+    /// contact search could see the disk pressed on still). Never for a fixed floor.
+    pub fn next_release(&self, g: f64, now: f64) -> f64 {
+        match self {
+            Self::Piston(piston) => {
+                let h = piston.release_height(g) * (1.0 + HOLD_PUSH);
+                piston.next_pass(h, true, now)
+            }
+            _ => NEVER,
         }
     }
 

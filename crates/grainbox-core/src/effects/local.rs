@@ -153,16 +153,10 @@ pub trait LocalEffect {
         RestContact::None
     }
 
-    /// Time from `now` until a disk at rest on the moving base, centred at `x` mm and at
-    /// height `y_frame` mm above the base surface, touches this local, s. Only asked with
-    /// a piston base, where disks at rest move with it.
-    fn carried_contact_time(
-        &self,
-        _x: f64,
-        _y_frame: f64,
-        _piston: &super::piston::Piston,
-        _now: f64,
-    ) -> f64 {
+    /// Time from `now` until a disk at rest on the moving base `base`, centred at `x` mm
+    /// and at height `y_frame` mm above the base surface, touches this local, s. Only
+    /// asked with a base that carries the disks at rest ([`Base::carries_resting`]).
+    fn carried_contact_time(&self, _x: f64, _y_frame: f64, _base: &Base, _now: f64) -> f64 {
         crate::dynamics::NEVER
     }
 
@@ -260,11 +254,11 @@ macro_rules! register_locals {
                 &self,
                 x: f64,
                 y_frame: f64,
-                piston: &super::piston::Piston,
+                base: &Base,
                 now: f64,
             ) -> f64 {
                 match self {
-                    $(Self::$kind(l) => LocalEffect::carried_contact_time(l, x, y_frame, piston, now),)+
+                    $(Self::$kind(l) => LocalEffect::carried_contact_time(l, x, y_frame, base, now),)+
                 }
             }
 

@@ -1,8 +1,8 @@
 //! A side wall: a plane at x = 0 or x = `lx` (possibly leaning by `wall_angle`), with
 //! normal restitution α_w under the collapse guards; the tangential velocity is kept.
 
+use super::base::Base;
 use super::local::{Bounce, LocalEffect, RestContact, Support, Touch};
-use super::piston::Piston;
 use super::restitution::Restitution;
 use crate::disk::Disk;
 use crate::flight::Flight;
@@ -69,10 +69,10 @@ impl LocalEffect for SideWall {
         }
     }
 
-    /// A disk moving up and down with the piston meets a leaning wall when the piston
-    /// passes the height that brings it there (moving towards the wall).
-    fn carried_contact_time(&self, x: f64, y_frame: f64, piston: &Piston, now: f64) -> f64 {
-        self.plane.carried_contact_time(x, y_frame, piston, now)
+    /// A disk moving up and down with the base (a piston) meets a leaning wall when the
+    /// base passes the height that brings it there (moving towards the wall).
+    fn carried_contact_time(&self, x: f64, y_frame: f64, base: &Base, now: f64) -> f64 {
+        self.plane.carried_contact_time(x, y_frame, base, now)
     }
 
     fn reaches(&self, cell: &Rect, reach: f64) -> bool {

@@ -1,8 +1,8 @@
 //! The top wall at y = `ly`: elastic (the paper's setup). A scene with an open top has
 //! no top wall at all.
 
+use super::base::Base;
 use super::local::{Bounce, LocalEffect, RestContact, Touch};
-use super::piston::Piston;
 use crate::disk::Disk;
 use crate::flight::Flight;
 use crate::geometry::{Plane, RADIUS, Rect};
@@ -48,8 +48,8 @@ impl LocalEffect for TopWall {
         }
     }
 
-    fn carried_contact_time(&self, x: f64, y_frame: f64, piston: &Piston, now: f64) -> f64 {
-        self.plane.carried_contact_time(x, y_frame, piston, now)
+    fn carried_contact_time(&self, x: f64, y_frame: f64, base: &Base, now: f64) -> f64 {
+        self.plane.carried_contact_time(x, y_frame, base, now)
     }
 
     fn reaches(&self, cell: &Rect, reach: f64) -> bool {

@@ -6,7 +6,7 @@
 use super::SystemEffect;
 use crate::Simulation;
 use crate::dynamics::NEVER;
-use crate::effects::{Effects, HOLD_PUSH};
+use crate::effects::Effects;
 
 /// When the piston next leaves the disks at rest on it behind.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -18,18 +18,12 @@ pub struct PistonRelease {
 
 impl PistonRelease {
     /// The first disk has come to rest at local time `now` s: the release is due when the
-    /// piston of `effects` next decelerates faster than gravity by [`HOLD_PUSH`]·g, so
-    /// that the disks it leaves, moving with it, draw away from it at once (at exactly g
-    /// the two accelerations agree to their round-off, and the contact search could see
-    /// the disk pressed on still). Never without a piston.
+    /// base of `effects` next leaves it behind ([`crate::effects::Base::next_release`]).
+    /// Never without a base that moves.
     pub fn first_at_rest(&mut self, effects: &Effects, now: f64) {
-        self.next = match effects.base().and_then(|b| b.piston()) {
-            Some(p) => {
-                let h = p.release_height(effects.gravity) * (1.0 + HOLD_PUSH);
-                p.next_pass(h, true, now)
-            }
-            None => NEVER,
-        };
+        self.next = effects
+            .base()
+            .map_or(NEVER, |b| b.next_release(effects.gravity, now));
     }
 
     /// No disk is at rest any more: nothing to release.
