@@ -305,6 +305,33 @@ for (const run of RUNS) {
         await fresh.page.close();
       }
     });
+
+    test('on a phone and a tablet the simulation view fills the screen', async (t) => {
+      if (run.name !== RUNS[0].name) return t.skip(`backend-independent: checked on ${RUNS[0].name}`);
+      // Phone portrait, phone landscape, tablet portrait: the view spans ≥ 85 % of the
+      // screen's width in portrait and of its height in landscape (the panel a drawer).
+      for (const [width, height] of [[390, 844], [844, 390], [768, 1024]]) {
+        const fresh = await openApp(browser, server.url, { viewport: { width, height } });
+        try {
+          const status = await waitForStatus(
+            fresh,
+            (s) => s.sim_time > 0 && Array.isArray(s.view) && s.view[2] > s.view[0],
+          );
+          const [x0, y0, x1, y1] = status.view;
+          const portrait = height > width;
+          const share = portrait ? (x1 - x0) / width : (y1 - y0) / height;
+          const side = portrait ? 'width' : 'height';
+          console.log(
+            `# ${run.name}: ${width}×${height}: view ${JSON.stringify(status.view)}, ` +
+              `${(100 * share).toFixed(0)} % of the ${side} (seed ${status.seed}, t = ${status.sim_time.toFixed(2)} s)`,
+          );
+          assert.ok(share >= 0.85, `${width}×${height}: the view spans ${(100 * share).toFixed(0)} % of the ${side}`);
+          assert.deepEqual(fresh.errors(), []);
+        } finally {
+          await fresh.page.close();
+        }
+      }
+    });
   });
 }
 
