@@ -169,32 +169,6 @@ impl Step {
     }
 }
 
-/// Mass-weighted mean of `v` and its error over the valid cells of columns `cols` in
-/// the rows below `y_max`, the cells taken as independent.
-fn band_mean(f: &Fields, v: &[f64], se: &[f64], cols: &[usize], y_max: f64) -> (f64, f64) {
-    let (mut s, mut w, mut e2) = (0.0, 0.0, 0.0);
-    for iy in (0..f.ny).filter(|&iy| f.y[iy] < y_max) {
-        for &ix in cols {
-            let c = f.index(ix, iy);
-            if f.valid[c] && v[c].is_finite() && se[c].is_finite() {
-                s += f.number[c] * v[c];
-                e2 += (f.number[c] * se[c]).powi(2);
-                w += f.number[c];
-            }
-        }
-    }
-    (s / w, e2.sqrt() / w)
-}
-
-/// (wall band − middle band) of `v` and the error of the difference.
-fn walls_minus_middle(f: &Fields, v: &[f64], se: &[f64]) -> (f64, f64) {
-    let walls = [0, 1, f.nx - 2, f.nx - 1];
-    let middle = [f.nx / 2 - 1, f.nx / 2];
-    let (w, we) = band_mean(f, v, se, &walls, 60.0);
-    let (m, me) = band_mean(f, v, se, &middle, 60.0);
-    (w - m, we.hypot(me))
-}
-
 impl Claim {
     /// Whether the claim holds for `fields` and their analysis `c`; `earlier[k]` holds
     /// the analysis of step `k` before this one where a comparison needs it. The error
@@ -233,7 +207,7 @@ impl Claim {
             Claim::FillsTheBox if c.symmetry < -0.5 => Ok(()),
             Claim::FillsTheBox => fail(format!("symmetry {:.2}", c.symmetry)),
             Claim::WallsColder => {
-                let (d, e) = walls_minus_middle(fields, &fields.temperature, &fields.stderr_t);
+                let (d, e) = fields.walls_minus_middle(&fields.temperature, &fields.stderr_t, 60.0);
                 if -d > 5.0 * e {
                     Ok(())
                 } else {
@@ -241,7 +215,7 @@ impl Claim {
                 }
             }
             Claim::WallsDenser => {
-                let (d, e) = walls_minus_middle(fields, &fields.nu, &fields.stderr_nu);
+                let (d, e) = fields.walls_minus_middle(&fields.nu, &fields.stderr_nu, 60.0);
                 if d > 5.0 * e {
                     Ok(())
                 } else {

@@ -107,7 +107,7 @@ impl Simulation {
     /// When disk `d`, at rest on the base, leaves its cell: only a disk riding a moving
     /// base (a piston) moves, up and down through the row's edges.
     fn resting_crossing(&self, d: &Disk) -> (f64, CellSide) {
-        let Some(base) = self.effects.base().filter(|b| b.carries_resting()) else {
+        let Some(base) = self.effects.moving_base() else {
             return (NEVER, CellSide::Up);
         };
         let (_, cy) = self.grid.coords(d.cell as usize);
@@ -152,7 +152,7 @@ impl Simulation {
     /// Lowers `e` to disk `d`'s (at rest, riding a moving base) earliest contact with a
     /// local it moves towards.
     fn resting_locals(&self, d: &Disk, e: &mut NextEvent) {
-        let Some(base) = self.effects.base().filter(|b| b.carries_resting()) else {
+        let Some(base) = self.effects.moving_base() else {
             return;
         };
         let near = self.grid.near[d.cell as usize];

@@ -475,7 +475,7 @@ impl Simulation {
     /// The same for a disk `d` centred where it is now, leaving out disk `skip`.
     fn supports_at(&self, d: &crate::disk::Disk, skip: Option<usize>, touch: f64) -> Supports {
         let (g, now) = (self.effects.gravity, self.now);
-        let moving = self.effects.base().is_some_and(|b| b.carries_resting());
+        let moving = self.effects.moving_base().is_some();
         let (hp, vp) = self.base_motion();
         let mut out = Supports {
             rows: [((0.0, 0.0), (0.0, 0.0)); MAX_SUPPORTS],
@@ -747,7 +747,7 @@ impl Simulation {
         d.y -= hp;
         let (cell, y_frame) = (d.cell as usize, d.y);
         self.link(i, cell);
-        let riding = self.effects.base().is_some_and(|b| b.carries_resting());
+        let riding = self.effects.moving_base().is_some();
         if let Some(obs) = &mut self.observables {
             obs.rest(y_frame, riding);
         }
@@ -775,7 +775,7 @@ impl Simulation {
         self.link(i, cell);
         let base = LocalKind::Base as usize;
         self.impulses.given[base] += self.effects.gravity * self.time() + vp;
-        let riding = self.effects.base().is_some_and(|b| b.carries_resting());
+        let riding = self.effects.moving_base().is_some();
         if let Some(obs) = &mut self.observables {
             obs.take_off(y_frame, riding);
         }

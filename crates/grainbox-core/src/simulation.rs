@@ -260,7 +260,7 @@ impl Simulation {
             falling: n - self.n_resting as f64,
             ..Default::default()
         };
-        let riding = self.effects.base().is_some_and(|b| b.carries_resting());
+        let riding = self.effects.moving_base().is_some();
         for (i, d) in self.disks.iter().enumerate() {
             let (_, y, vx, vy) = self.disk(i);
             obs.kinetic += 0.5 * (vx * vx + vy * vy);

@@ -24,23 +24,6 @@ fn measure(p: SimParams, seed: u64, warmup: f64, time: f64) -> (Fields, Convecti
     (f, c)
 }
 
-/// Mass-weighted mean of `v` and its error over the cells of columns `cols` and rows
-/// with y < `y_max`, assuming independent cells.
-fn band_mean(f: &Fields, v: &[f64], se: &[f64], cols: &[usize], y_max: f64) -> (f64, f64) {
-    let (mut s, mut w, mut e2) = (0.0, 0.0, 0.0);
-    for iy in (0..f.ny).filter(|&iy| f.y[iy] < y_max) {
-        for &ix in cols {
-            let c = f.index(ix, iy);
-            if f.valid[c] && v[c].is_finite() && se[c].is_finite() {
-                s += f.number[c] * v[c];
-                e2 += (f.number[c] * se[c]).powi(2);
-                w += f.number[c];
-            }
-        }
-    }
-    (s / w, e2.sqrt() / w)
-}
-
 fn no_convection(c: &Convection, what: &str) {
     let (i2, i2_err) = c.intensity_sq;
     assert!(
@@ -77,14 +60,14 @@ fn dissipative_walls_make_two_rolls_sinking_along_the_walls() {
     // denser than in the middle (lowest 60 mm, where the gas is).
     let walls = [0, 1, f.nx - 2, f.nx - 1];
     let centre = [f.nx / 2 - 1, f.nx / 2];
-    let (tw, tw_e) = band_mean(&f, &f.temperature, &f.stderr_t, &walls, 60.0);
-    let (tc, tc_e) = band_mean(&f, &f.temperature, &f.stderr_t, &centre, 60.0);
+    let (tw, tw_e) = f.band_mean(&f.temperature, &f.stderr_t, &walls, 60.0);
+    let (tc, tc_e) = f.band_mean(&f.temperature, &f.stderr_t, &centre, 60.0);
     assert!(
         tc - tw > 5.0 * libm::hypot(tw_e, tc_e),
         "T at the walls {tw} ± {tw_e}, in the middle {tc} ± {tc_e}"
     );
-    let (nw, nw_e) = band_mean(&f, &f.nu, &f.stderr_nu, &walls, 60.0);
-    let (nc, nc_e) = band_mean(&f, &f.nu, &f.stderr_nu, &centre, 60.0);
+    let (nw, nw_e) = f.band_mean(&f.nu, &f.stderr_nu, &walls, 60.0);
+    let (nc, nc_e) = f.band_mean(&f.nu, &f.stderr_nu, &centre, 60.0);
     assert!(
         nw - nc > 5.0 * libm::hypot(nw_e, nc_e),
         "ν at the walls {nw} ± {nw_e}, in the middle {nc} ± {nc_e}"

@@ -146,6 +146,13 @@ impl Effects {
         })
     }
 
+    /// The base if it moves, carrying the disks at rest on it ([`Base::carries_resting`]:
+    /// a piston); `None` for a fixed floor or no base.
+    #[inline]
+    pub fn moving_base(&self) -> Option<&Base> {
+        self.base().filter(|b| b.carries_resting())
+    }
+
     /// Names of the effects that are on, for summaries and the effects benchmark: the
     /// locals' in registration order ([`LocalKind::ALL`]), each name once.
     pub fn active(&self) -> Vec<&'static str> {

@@ -48,6 +48,7 @@
 //! cells (not guessed); ν is reported wherever a cell has accessible area (zero counts
 //! over a long time is a measurement: ν ≈ 0).
 
+mod bands;
 mod grid;
 mod jackknife;
 mod result;
