@@ -18,6 +18,8 @@ pub struct EventCounters {
     /// System events ([`crate::effects::Systems`]: deferred parameter changes, releases of
     /// the disks at rest by the piston, friction ticks) and time-origin shifts.
     pub system: u64,
+    /// Jams resolved ([`crate::jam`]): not events, and not in [`EventCounters::total`].
+    pub jams: u64,
 }
 
 impl EventCounters {

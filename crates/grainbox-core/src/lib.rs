@@ -41,6 +41,7 @@ pub mod effects;
 pub mod event_timing;
 pub mod flight;
 pub mod geometry;
+pub mod jam;
 // The binary heap the calendar queue replaced: the reference of the calendar's tests and
 // of `grainbox bench core --only queue`, not part of the core's API.
 #[cfg(any(test, feature = "reference-heap"))]

@@ -10,8 +10,9 @@
 //!   normals, or, for a slow disk, when they press on it from both sides (a wedge).
 //! - **Coming to rest.** A held disk leaving a contact slower than the rest speed
 //!   (v_rest = max(v_el, ½·g·tc) in a dissipative scene,
-//!   [`crate::effects::CollapseGuard::rest_speed`]) rests, losing ≤ ½·v_rest². One in a
-//!   lasting contact (previous collision less than ½·tc ago) slower than the trap speed
+//!   [`crate::effects::CollapseGuard::rest_speed`]) rests, losing ≤ ½·v_rest². One
+//!   rattling (its second lasting contact in a row, each less than ½·tc after the
+//!   previous: [`TRAP_RATTLES`]) slower than the trap speed
 //!   v_trap = √(2·g′·(1 − √3/2)·σ) rests too, but only among neighbours (not on the floor
 //!   alone: a slider slides), losing ≤ ½·v_trap². In an elastic scene only a disk at rest
 //!   to round-off rests, and the hop guard is paid for by the motion along the support.
@@ -43,6 +44,13 @@ use crate::effects::{LocalKind, RestContact, Support};
 use crate::geometry::SIGMA;
 use crate::simulation::Simulation;
 
+/// Lasting contacts in a row (each less than ½·tc after the disk's previous collision)
+/// after which a slow disk is trapped: a single one is no rattle (a disk met by two
+/// neighbours at once in a landing layer), and trapping it took energy that the TC model
+/// keeps (a dense layer on a Γ = 3 piston came out denser in the corners and thinner in
+/// the bulk than without resting contacts).
+pub(crate) const TRAP_RATTLES: u16 = 2;
+
 /// Most supports a disk can touch at once (six disks around it, two walls, the base).
 const MAX_SUPPORTS: usize = 12;
 
@@ -56,17 +64,17 @@ const MAX_CHAIN: usize = 32;
 const MAX_PROJECTED: usize = 10;
 
 /// A support a disk touches: (its unit normal, pointing to the disk; its velocity, mm/s).
-type SupportRow = ((f64, f64), (f64, f64));
+pub(super) type SupportRow = ((f64, f64), (f64, f64));
 
 /// The supports a disk touches ([`Simulation::supports`]).
 #[derive(Clone, Copy)]
-struct Supports {
+pub(super) struct Supports {
     /// The first `n` are the supports.
-    rows: [SupportRow; MAX_SUPPORTS],
+    pub(super) rows: [SupportRow; MAX_SUPPORTS],
     /// Which disk at rest each is, [`NONE`] for a fixed local (a wall, the base).
     from: [u32; MAX_SUPPORTS],
     /// How many there are.
-    n: usize,
+    pub(super) n: usize,
     /// Whether one forbids rest.
     forbids: bool,
 }
@@ -239,7 +247,7 @@ impl Simulation {
     /// The speed (mm/s) below which a disk in a lasting contact cannot climb out of the cup
     /// its neighbours form: √(2·g′·(1 − √3/2)·σ), the rise over the top of a neighbour,
     /// with g′ the push in the base's frame (gravity less the piston's acceleration).
-    fn trap_speed(&self) -> f64 {
+    pub(super) fn trap_speed(&self) -> f64 {
         let g = self.effects.gravity;
         let push = self
             .effects
@@ -251,7 +259,7 @@ impl Simulation {
 
     /// Height and velocity of the base surface now.
     #[inline]
-    fn base_motion(&self) -> (f64, f64) {
+    pub(super) fn base_motion(&self) -> (f64, f64) {
         self.effects
             .base()
             .map_or((0.0, 0.0), |b| (b.height(self.now), b.velocity(self.now)))
@@ -318,8 +326,20 @@ impl Simulation {
         let g = self.effects.gravity;
         let rest = self.effects.guard.rest_speed(g);
         let lasting = self.now - last < 0.5 * self.effects.guard.tc;
-        // The square root only for a lasting contact (rare in a gas).
-        let trap = if lasting { self.trap_speed() } else { 0.0 };
+        // A rattle is a run of lasting contacts: the first (a disk met by two neighbours
+        // within ½·tc, as in any dense landing) traps nothing.
+        let rattles = if lasting {
+            self.rattles[i].saturating_add(1)
+        } else {
+            0
+        };
+        self.rattles[i] = rattles;
+        // The square root only in a rattle (rare in a gas).
+        let trap = if rattles >= TRAP_RATTLES {
+            self.trap_speed()
+        } else {
+            0.0
+        };
         let bound = trap.max(rest);
         if v.0.abs() <= bound {
             let vp = self.base_motion().1;
@@ -380,7 +400,7 @@ impl Simulation {
     /// left are held. The lowest member of a group in mid-air is never held (all its
     /// supports are beside or above it), so no group rests in mid-air. At most
     /// [`MAX_GROUP`] disks are considered.
-    fn group_rest(&mut self, i: usize, v: (f64, f64)) -> bool {
+    pub(super) fn group_rest(&mut self, i: usize, v: (f64, f64)) -> bool {
         let (g, now, tc) = (self.effects.gravity, self.now, self.effects.guard.tc);
         let flight = self.effects.flight();
         let (rest, trap) = (self.effects.guard.rest_speed(g), self.trap_speed());
@@ -468,7 +488,7 @@ impl Simulation {
 
     /// The fixed supports disk `i` (in flight, at the current time) touches within `touch`
     /// mm: the walls and the base, and the disks at rest.
-    fn supports(&self, i: usize, touch: f64) -> Supports {
+    pub(super) fn supports(&self, i: usize, touch: f64) -> Supports {
         self.supports_at(&self.disks[i], None, touch)
     }
 
@@ -681,7 +701,7 @@ impl Simulation {
     /// `touch` mm, hold it up, and if `company`, whether it touches something besides the
     /// base (a wall, a disk at rest or in flight): a disk rattling among neighbours, not a
     /// disk sliding on the floor alone.
-    fn held(&self, i: usize, touch: f64, company: bool) -> bool {
+    pub(super) fn held(&self, i: usize, touch: f64, company: bool) -> bool {
         let supports = self.supports(i, touch);
         if supports.forbids {
             return false;
@@ -729,7 +749,7 @@ impl Simulation {
 
     /// Disk `i` (in flight, at the current time) comes to rest where it is, from the
     /// velocity `v` a contact just gave it.
-    fn come_to_rest(&mut self, i: usize, v: (f64, f64)) {
+    pub(super) fn come_to_rest(&mut self, i: usize, v: (f64, f64)) {
         let (hp, vp) = self.base_motion();
         self.kick(i, 0.0, vp);
         let g = self.effects.gravity;

@@ -108,12 +108,17 @@ pub struct Simulation {
     pub(super) generation: u64,
     /// Whether each disk is at rest on the base (`resting.rs`).
     pub(super) resting: Vec<bool>,
+    /// Lasting contacts in a row of each disk (`resting.rs`, [`crate::resting::TRAP_RATTLES`]).
+    pub(super) rattles: Vec<u16>,
     /// How many are.
     pub(super) n_resting: usize,
     /// What the stall detector found, if it stopped a run.
     pub(super) stall: Option<Stall>,
     /// The stall detector's counts, carried from one run to the next.
     pub(super) watch: StallWatch,
+    /// Jams resolved in a row ([`crate::jam::JAM_STREAK`]) and the global time, s, of the
+    /// last.
+    pub(super) jams: (u32, f64),
     /// Factors that fly neighbours to now under drag (`drag_frame.rs`).
     pub(super) drag_frame: DragFrame,
 }
@@ -146,9 +151,11 @@ impl Simulation {
             systems: Systems::start(&effects, 0.0),
             generation: 0,
             resting: Vec::new(),
+            rattles: Vec::new(),
             n_resting: 0,
             stall: None,
             watch: StallWatch::new(0.0, 0),
+            jams: (0, f64::NEG_INFINITY),
             drag_frame: DragFrame::default(),
         };
         sim.rebuild();
@@ -201,6 +208,7 @@ impl Simulation {
     pub(super) fn rebuild(&mut self) {
         debug_assert_eq!(self.n_resting, 0, "rebuild with disks at rest");
         self.resting = vec![false; self.disks.len()];
+        self.rattles = vec![0; self.disks.len()];
         self.n_resting = 0;
         self.systems = Systems::start(&self.effects, self.now);
         self.stall = None;
@@ -424,6 +432,9 @@ impl Simulation {
                 }
             };
             if watch.after(self.now, disk, kind) {
+                if self.try_jam(watch) {
+                    continue;
+                }
                 let guard = &self.effects.guard;
                 let unguarded = !guard.is_active() && guard.dissipative;
                 let stall = watch.stall(self.time(), self.now, unguarded);
@@ -439,6 +450,28 @@ impl Simulation {
                 watch.restart(self.now);
             }
         }
+    }
+
+    /// The stall watch in `watch` tripped: resolves the jam of the disks it names
+    /// ([`Simulation::resolve_jam`]) unless [`crate::jam::JAM_STREAK`] jams were resolved
+    /// in a row already; whether the run goes on.
+    #[cold]
+    fn try_jam(&mut self, watch: &mut StallWatch) -> bool {
+        let t = self.time();
+        if t - self.jams.1 > crate::jam::JAM_CLEAR {
+            self.jams.0 = 0;
+        }
+        if self.jams.0 >= crate::jam::JAM_STREAK {
+            return false;
+        }
+        let seeds: Vec<usize> = watch.named().collect();
+        if !self.resolve_jam(&seeds) {
+            return false;
+        }
+        self.jams = (self.jams.0 + 1, t);
+        self.counters.jams += 1;
+        watch.restart(self.now);
+        true
     }
 
     /// The kind of disk `i`'s pending event, as the counters name it.

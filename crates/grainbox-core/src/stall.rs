@@ -151,6 +151,14 @@ impl StallWatch {
         self.count > self.limit
     }
 
+    /// The disks the last events named.
+    pub fn named(&self) -> impl Iterator<Item = usize> + '_ {
+        self.last
+            .iter()
+            .flatten()
+            .filter_map(|(d, _)| d.map(|i| i as usize))
+    }
+
     /// The clock's origin moved to `now` (a rebase): it moved.
     pub fn restart(&mut self, now: f64) {
         self.at = now;

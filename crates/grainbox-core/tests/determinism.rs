@@ -83,7 +83,7 @@ fn scripted_run_2(seed: u64) -> u64 {
 }
 
 /// The golden hash of `scripted_run_2(7)` (see [`GOLDEN`]).
-const GOLDEN_2: u64 = 0xcdb5_74cb_318a_c786;
+const GOLDEN_2: u64 = 0x8fa4_93ef_3cc5_9871;
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]

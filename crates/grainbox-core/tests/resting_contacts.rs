@@ -252,6 +252,38 @@ fn disks_on_pistons_pass_their_releases() {
     assert!(jams.len() <= 4, "{} piles stalled: {jams:#?}", jams.len());
 }
 
+/// A jam (disks in flight wedged between the pile at rest and each other, exchanging
+/// round-off velocities: a creeping clock) in a 120-disk pile on a Γ = 1.5, 10 Hz piston
+/// gets the plastic answer of its contacts and the run goes on to t = 1 s (without the
+/// answer it stalls at t = 0.57 s).
+#[test]
+fn a_jam_in_a_pile_on_a_piston_is_answered_plastically() {
+    let g = 9810.0;
+    let (freq, gamma) = (10.0, 1.5);
+    let omega = 2.0 * std::f64::consts::PI * freq;
+    let amp = gamma * g / (omega * omega);
+    let p = SimParams {
+        n: 120,
+        lx: 15.0,
+        ly: 60.0 + 4.0 * amp,
+        gravity: Gravity::Fixed(g),
+        base: BaseModel::Piston,
+        freq,
+        amp,
+        alpha: 0.5,
+        alpha_b: 0.5,
+        alpha_w: 0.5,
+        init_t: Some(100.0),
+        ..SimParams::default()
+    };
+    let mut sim = Simulation::new(p, 2).expect("valid");
+    let end = sim.run(1.0, 20_000_000, &mut NoSampler);
+    assert_eq!(end, RunEnd::Time, "t = {}: {:?}", sim.time(), sim.stall());
+    let jams = sim.counters().jams;
+    assert!(jams >= 1, "no jam was answered ({:?})", sim.counters());
+    assert!(sim.validate().is_clean(), "{:?}", sim.validate());
+}
+
 /// A sampler whose samples come ever closer together: a clock that creeps.
 struct Creeping {
     next: f64,

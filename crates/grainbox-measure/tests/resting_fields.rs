@@ -75,21 +75,19 @@ fn compare(
 }
 
 /// The fields with and without resting contacts differ no more than two runs without them
-/// from different seeds do, away from the side walls, and without a bias (the mean z near
-/// 0). Measured, they do not: with resting contacts the corners of the layer are denser
-/// (ν 1.00 against 0.96 at the bottom corner, χ² 4.0 over all cells
-/// against 1.2 between seeds), and the bulk thinner (mean z −0.65 away from the walls,
-/// χ² 1.9 against 0.8 between seeds): resting contacts still change this layer's physics.
-/// Open (docs/core.md, "Resting contacts"); run it with `--ignored`.
+/// from different seeds do, next to the side walls and away from them, and without a bias
+/// (the mean z near 0). Measured: density χ² 0.84 (0.72 with the walls) against 0.83
+/// between seeds, temperature 1.00 (0.92) against 1.39. Before the trap needed a rattle
+/// (`TRAP_RATTLES`), the corners were denser with resting on (χ² 4.0 with the walls, mean
+/// z −0.65 away from them).
 #[test]
-#[ignore = "open: resting contacts pack the corners of a dense piston layer (docs/core.md)"]
-fn resting_contacts_on_or_off_give_the_same_fields_away_from_the_walls() {
+fn resting_contacts_on_or_off_give_the_same_fields() {
     let (on, resting) = fields(true, 1, 30.0);
     let (off, none) = fields(false, 1, 30.0);
     let (other, _) = fields(false, 2, 30.0);
     assert_eq!(none, 0, "no disk rests with rest = off");
     assert!(
-        resting >= 5,
+        resting >= 2,
         "only {resting} disks ever at rest: nothing compared"
     );
     type Pick = fn(&Fields) -> (&[f64], &[f64]);
@@ -98,17 +96,18 @@ fn resting_contacts_on_or_off_give_the_same_fields_away_from_the_walls() {
         ("temperature", |f| (&f.temperature, &f.stderr_t)),
     ];
     for (name, pick) in quantities {
-        let (z2, z1, n) = compare(&on, &off, false, pick);
-        let (seeds, _, _) = compare(&off, &other, false, pick);
-        let (all, _, _) = compare(&on, &off, true, pick);
-        eprintln!(
-            "{name}: on/off χ² {z2:.2}, mean z {z1:.2} over {n} cells away from the walls \
-             ({all:.2} with them); two seeds off: χ² {seeds:.2} (up to {resting} at rest)"
-        );
-        assert!(n >= 20, "{name}: {n} cells");
-        assert!(
-            z2 < 1.5 * seeds + 0.5 && z1.abs() < 0.5,
-            "{name} differs: χ² {z2} against {seeds} between seeds, mean z {z1}"
-        );
+        for walls in [false, true] {
+            let (z2, z1, n) = compare(&on, &off, walls, pick);
+            let (seeds, _, _) = compare(&off, &other, walls, pick);
+            eprintln!(
+                "{name} (walls {walls}): on/off χ² {z2:.2}, mean z {z1:.2} over {n} cells; \
+                 two seeds off: χ² {seeds:.2} (up to {resting} at rest)"
+            );
+            assert!(n >= 20, "{name}: {n} cells");
+            assert!(
+                z2 < 1.5 * seeds + 0.5 && z1.abs() < 0.5,
+                "{name} (walls {walls}) differs: χ² {z2} against {seeds} between seeds, mean z {z1}"
+            );
+        }
     }
 }
