@@ -204,6 +204,28 @@ fn a_disk_on_a_piston_passes_its_release() {
     assert_eq!(end, RunEnd::Time, "t = {}: {:?}", sim.time(), sim.stall());
 }
 
+/// `n` disks in a box `lx` mm wide on a piston of `freq` Hz with Γ = `gamma` under
+/// g = 9810 mm/s² (all restitutions 0.5), dropped from a granular temperature of 100.
+fn pile_on_piston(n: usize, lx: f64, freq: f64, gamma: f64) -> SimParams {
+    let g = 9810.0;
+    let omega = 2.0 * std::f64::consts::PI * freq;
+    let amp = gamma * g / (omega * omega);
+    SimParams {
+        n,
+        lx,
+        ly: 60.0 + 4.0 * amp,
+        gravity: Gravity::Fixed(g),
+        base: BaseModel::Piston,
+        freq,
+        amp,
+        alpha: 0.5,
+        alpha_b: 0.5,
+        alpha_w: 0.5,
+        init_t: Some(100.0),
+        ..SimParams::default()
+    }
+}
+
 /// Disks settling on pistons from Γ = 1.05 to 10 and 1 to 20 Hz: one disk, and a pile
 /// of 120 (eight layers). Every run reaches t = 1 s or ends with a reported stall, never
 /// spins; the single disks all reach it (before, every Γ between ~1 and ~10 where disks
@@ -212,30 +234,14 @@ fn a_disk_on_a_piston_passes_its_release() {
 /// a pile riding the piston remain (listed in docs/core.md).
 #[test]
 fn disks_on_pistons_pass_their_releases() {
-    let g = 9810.0;
     let mut jams = Vec::new();
     for freq in [1.0, 2.0, 5.0, 10.0, 20.0] {
         for gamma in [1.05, 1.5, 2.0, 3.0, 5.0, 10.0] {
-            let omega = 2.0 * std::f64::consts::PI * freq;
-            let amp = gamma * g / (omega * omega);
-            if amp > 20.0 {
+            if pile_on_piston(1, 40.0, freq, gamma).amp > 20.0 {
                 continue;
             }
             for (n, lx) in [(1, 40.0), (120, 15.0)] {
-                let p = SimParams {
-                    n,
-                    lx,
-                    ly: 60.0 + 4.0 * amp,
-                    gravity: Gravity::Fixed(g),
-                    base: BaseModel::Piston,
-                    freq,
-                    amp,
-                    alpha: 0.5,
-                    alpha_b: 0.5,
-                    alpha_w: 0.5,
-                    init_t: Some(100.0),
-                    ..SimParams::default()
-                };
+                let p = pile_on_piston(n, lx, freq, gamma);
                 let mut sim = Simulation::new(p, 2).expect("valid");
                 let end = sim.run(1.0, 20_000_000, &mut NoSampler);
                 let case = format!("Γ = {gamma}, f = {freq} Hz, n = {n}: t = {}", sim.time());
@@ -258,24 +264,7 @@ fn disks_on_pistons_pass_their_releases() {
 /// answer it stalls at t = 0.57 s).
 #[test]
 fn a_jam_in_a_pile_on_a_piston_is_answered_plastically() {
-    let g = 9810.0;
-    let (freq, gamma) = (10.0, 1.5);
-    let omega = 2.0 * std::f64::consts::PI * freq;
-    let amp = gamma * g / (omega * omega);
-    let p = SimParams {
-        n: 120,
-        lx: 15.0,
-        ly: 60.0 + 4.0 * amp,
-        gravity: Gravity::Fixed(g),
-        base: BaseModel::Piston,
-        freq,
-        amp,
-        alpha: 0.5,
-        alpha_b: 0.5,
-        alpha_w: 0.5,
-        init_t: Some(100.0),
-        ..SimParams::default()
-    };
+    let p = pile_on_piston(120, 15.0, 10.0, 1.5);
     let mut sim = Simulation::new(p, 2).expect("valid");
     let end = sim.run(1.0, 20_000_000, &mut NoSampler);
     assert_eq!(end, RunEnd::Time, "t = {}: {:?}", sim.time(), sim.stall());
