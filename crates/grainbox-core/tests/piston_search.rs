@@ -4,8 +4,12 @@
 //! no gravity, linear drag (exact friction) — the search never misses a first contact (no dip below −tolerance before
 //! the time it returns) and never reports a false one (a root it returns touches), and a
 //! time to look again is always before any contact.
+//!
+//! The oracle shares no code with the search: the disk's flight is the textbook closed
+//! form written out here (the parabola, or under linear drag γ the solution of
+//! dv/dt = −g − γv), the piston is y_p(t) = A·sin(ωt + φ₀), and the times the disk falls
+//! by a given height are found by bisection of that closed form.
 
-use grainbox_core::drag;
 use grainbox_core::dynamics::{Found, NEVER};
 use grainbox_core::effects::{PISTON_TOLERANCE, Piston, Restitution};
 use grainbox_core::flight::Flight;
@@ -27,29 +31,77 @@ struct State {
 }
 
 impl State {
+    /// The disk's height and vertical velocity at `t` s from now, mm and mm/s: the
+    /// parabola, or under drag γ the textbook solution of dv/dt = −g − γv,
+    /// v(t) = v0·e^(−γt) − (g/γ)(1 − e^(−γt)),
+    /// y(t) = y0 + (v0 + g/γ)(1 − e^(−γt))/γ − g·t/γ.
+    fn flight(&self, t: f64) -> (f64, f64) {
+        let (y0, v0, g, gamma) = (self.y, self.vy, self.g, self.gamma);
+        if gamma > 0.0 {
+            let e = libm::exp(-gamma * t);
+            let one_minus_e = -libm::expm1(-gamma * t);
+            (
+                y0 + (v0 + g / gamma) * one_minus_e / gamma - g * t / gamma,
+                v0 * e - g / gamma * one_minus_e,
+            )
+        } else {
+            (y0 + v0 * t - 0.5 * g * t * t, v0 - g * t)
+        }
+    }
+
     /// The gap and its slope at `t` s from now, mm and mm/s.
     fn gap(&self, t: f64) -> (f64, f64) {
         let p = &self.piston;
         let phase = p.omega * (self.now + t) + p.phase0;
-        let (y, v) = if self.gamma > 0.0 {
-            let (y, v, _) = drag::motion(self.y, self.vy, -self.g, self.gamma, t);
-            (y, v)
-        } else {
-            (
-                self.y + (self.vy - 0.5 * self.g * t) * t,
-                self.vy - self.g * t,
-            )
-        };
+        let (y, v) = self.flight(t);
         (
             y - RADIUS - p.amp * libm::sin(phase),
             v - p.amp * p.omega * libm::cos(phase),
         )
     }
 
+    /// Under drag, the first time the disk's height has fallen by `drop` mm > 0, s (∞ if
+    /// never): by bisection of [`State::flight`]. The height rises at most until the
+    /// velocity vanishes, at t = ln(1 + γ·v0/g)/γ, and falls for ever after (with g > 0),
+    /// so the root after that time is the first.
+    fn dragged_fall(&self, drop: f64) -> f64 {
+        let (v0, g, gamma) = (self.vy, self.g, self.gamma);
+        let reached = |t: f64| self.flight(t).0 <= self.y - drop;
+        let top = if v0 <= 0.0 {
+            0.0
+        } else if g > 0.0 {
+            libm::log(1.0 + gamma * v0 / g) / gamma
+        } else {
+            return NEVER;
+        };
+        // Without gravity the disk slides at most |v0|/γ.
+        if g == 0.0 && drop >= -v0 / gamma {
+            return NEVER;
+        }
+        let (mut lo, mut hi) = (top, top + 1e-6);
+        while !reached(hi) {
+            lo = hi;
+            hi = top + 2.0 * (hi - top);
+            if hi > 1e9 {
+                return NEVER;
+            }
+        }
+        for _ in 0..200 {
+            let m = 0.5 * (lo + hi);
+            if m <= lo || m >= hi {
+                break;
+            }
+            if reached(m) { hi = m } else { lo = m }
+        }
+        hi
+    }
+
     /// Time until the disk's bottom falls by `drop` mm, s.
     fn fall(&self, drop: f64) -> f64 {
-        if self.gamma > 0.0 {
-            drag::gap_time(drop, self.vy, -self.g, self.gamma)
+        if drop <= 0.0 {
+            0.0
+        } else if self.gamma > 0.0 {
+            self.dragged_fall(drop)
         } else if self.g == 0.0 {
             if self.vy < 0.0 {
                 drop / -self.vy
