@@ -9,11 +9,11 @@ use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
 use super::GrainboxApp;
-use super::maps::{MapKind, map_image};
+use super::maps::MapKind;
 use super::state::Settings;
-use crate::map_scale::MapScale;
 use crate::palette::NO_DATA;
 use grainbox_core::{Gravity, ParamKey};
+use grainbox_measure::fields::Fields;
 
 /// Settings of a small paused app (N = 200), for tests.
 pub(super) fn small_paused() -> Settings {
@@ -269,10 +269,10 @@ fn running_frames_advance_the_simulation_and_draw_the_maps() {
         .zip([inside / 100, inside / 20])
     {
         let image = images.get(id).expect("the texture was uploaded");
-        assert_eq!(
-            *image,
-            map_image(f, kind, MapScale::Paper),
-            "{kind:?}: not the latest fields"
+        let checked = texture_is_the_paper_scale_of(image, f, kind);
+        assert!(
+            checked > inside / 2,
+            "{kind:?}: only {checked} of {inside} cells are data"
         );
         let grey = image
             .pixels
@@ -284,6 +284,76 @@ fn running_frames_advance_the_simulation_and_draw_the_maps() {
             "{kind:?}: {grey} of {inside} cells without data"
         );
     }
+}
+
+/// Checks `image`, the texture of map `kind`, against the latest fields `f` by the
+/// rules of the paper's scale written out here (not the app's `map_image`, which draws
+/// it): one texel per cell, the top row first; cells outside the box transparent; a cell
+/// is data where its relative standard error is at most 25 % (ν: SE(ν)/ν; T: SE(T)/T, on
+/// valid cells), the colour range runs from the 2nd to the 98th percentile of the data
+/// cells' values (the value at index round(p·(n − 1)) of the sorted n), and a data cell
+/// of value v has s = (v − lo)/(hi − lo) clamped to [0, 1] and byte b = round(255·s):
+/// ν black → yellow (b, b, 0), T/v0² black → red (b, 0, 0), opaque. Noisier cells fade
+/// towards grey and are not checked here. Returns how many cells were checked; there
+/// must be a black one and a full yellow (red) one among them.
+fn texture_is_the_paper_scale_of(image: &egui::ColorImage, f: &Fields, kind: MapKind) -> usize {
+    assert_eq!(image.size, [f.nx, f.ny], "{kind:?}: one texel per cell");
+    let value_and_error = |k: usize| -> (f64, f64) {
+        let rel = |v: f64, e: f64| {
+            if v > 0.0 && e.is_finite() {
+                e / v
+            } else {
+                f64::INFINITY
+            }
+        };
+        match kind {
+            MapKind::Density => (f.nu[k], rel(f.nu[k], f.stderr_nu[k])),
+            MapKind::Temperature if f.valid[k] => (
+                f.temperature[k] / f.v0_sq,
+                rel(f.temperature[k], f.stderr_t[k]),
+            ),
+            MapKind::Temperature => (f64::NAN, f64::INFINITY),
+            _ => panic!("{kind:?} is not a value map"),
+        }
+    };
+    let cells = f.nx * f.ny;
+    let data: Vec<usize> = (0..cells)
+        .filter(|&k| {
+            let (v, e) = value_and_error(k);
+            f.open_area[k] > 0.0 && e <= 0.25 && v.is_finite()
+        })
+        .collect();
+    let mut sorted: Vec<f64> = data.iter().map(|&k| value_and_error(k).0).collect();
+    sorted.sort_by(f64::total_cmp);
+    assert!(sorted.len() > 10, "{kind:?}: {} data cells", sorted.len());
+    let at = |p: f64| sorted[(p * (sorted.len() - 1) as f64).round() as usize];
+    let (lo, hi) = (at(0.02), at(0.98));
+    assert!(hi > lo, "{kind:?}: range {lo}..{hi}");
+    let texel = |k: usize| image.pixels[(f.ny - 1 - k / f.nx) * f.nx + k % f.nx];
+    for k in (0..cells).filter(|&k| f.open_area[k] <= 0.0) {
+        assert_eq!(texel(k), egui::Color32::TRANSPARENT, "{kind:?}: cell {k}");
+    }
+    let (mut black, mut full) = (0, 0);
+    for &k in &data {
+        let v = value_and_error(k).0;
+        let b = (255.0 * ((v - lo) / (hi - lo)).clamp(0.0, 1.0)).round() as u8;
+        let want = match kind {
+            MapKind::Density => egui::Color32::from_rgb(b, b, 0),
+            _ => egui::Color32::from_rgb(b, 0, 0),
+        };
+        assert_eq!(
+            texel(k),
+            want,
+            "{kind:?}: cell {k} (value {v}, range {lo}..{hi}): not the latest fields on the paper's scale"
+        );
+        black += usize::from(b == 0);
+        full += usize::from(b == 255);
+    }
+    assert!(
+        black > 0 && full > 0,
+        "{kind:?}: {black} black and {full} full cells"
+    );
+    data.len()
 }
 
 #[test]
