@@ -37,6 +37,8 @@
 
 mod report;
 mod runs;
+#[cfg(test)]
+mod today;
 
 use std::path::PathBuf;
 use std::time::Instant;
