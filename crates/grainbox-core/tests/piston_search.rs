@@ -348,7 +348,8 @@ fn piston_search_matches_brute_force() {
     assert!(tally.roots > 20_000 && tally.clear > 20_000, "{tally:?}");
 }
 
-/// 1 200 000 states from another seed, the long version (ignored: run with `--ignored`).
+/// 1 200 000 states from another seed, the long version (ignored: run with `--ignored`;
+/// `scripts/test` runs it in release, in its step of long tests).
 #[test]
 #[ignore = "long: about ten seconds"]
 fn piston_search_matches_brute_force_long() {

@@ -1,8 +1,9 @@
 //! The paper's convection trends (Pontuale et al., Powders & Grains 2017), measured on
 //! the simulation with the fields and convection analysis. Each CI test takes a few
 //! seconds; the `#[ignore]`d variants run the full scans, print tables and check the
-//! trends that only the full ranges show
-//! (`cargo test --release -p grainbox-measure --test paper_trends -- --ignored --nocapture`).
+//! trends that only the full ranges show (about 5 min in release on 2 cores;
+//! `scripts/test` runs them in its step of long tests:
+//! `cargo test --release -p grainbox-measure --test paper_trends -- --ignored --nocapture`).
 
 use grainbox_core::{Gravity, SimParams, Simulation, scenes};
 use grainbox_measure::analysis::{Convection, SideFlow, convection};
