@@ -1,6 +1,9 @@
-//! The named hard cases: each runs ≥ 1e6 events with `validate()` clean after every
-//! chunk, the events counted as asked and simulated time advancing by a least amount in
-//! every chunk (`common::run_checked`).
+//! The named hard cases. Most run up to 1e6 events in chunks checked by
+//! `common::run_checked`: `validate()` clean after every chunk, the events counted as
+//! asked and simulated time advancing by a least amount in every chunk. The others check
+//! what their doc says: refused changes leave the state bit-identical, a pile at rest
+//! costs a bounded number of events, a run reaches its end time without a stall. Every
+//! one of them passes; none is known to stall.
 
 mod common;
 
