@@ -6,6 +6,7 @@
 
 use egui::{RichText, Style, Ui, Vec2};
 
+use super::places::css_rect;
 use super::present::class_readouts;
 use super::session::Session;
 
@@ -37,13 +38,15 @@ pub fn touch_style(style: &mut Style) {
 pub fn bar(ui: &mut Ui, session: &mut Session, open: &mut bool) {
     ui.horizontal_wrapped(|ui| {
         let label = if *open { "close" } else { "controls" };
-        if ui
+        let button = ui
             .button(label)
-            .on_hover_text("the side panel with every control")
-            .clicked()
-        {
+            .on_hover_text("the side panel with every control");
+        if button.clicked() {
             *open = !*open;
         }
+        let places = &mut session.places;
+        places.drawer_button = Some(css_rect(button.rect, ui.ctx().zoom_factor()));
+        places.drawer_open = Some(*open);
         let running = session.settings.running;
         if ui.button(if running { "pause" } else { "play" }).clicked() {
             session.settings.running = !running;

@@ -2,7 +2,9 @@
 //!
 //! - `grainbox.status()` → a JSON string: `sim_time`, `events`, `n`, `params` (resolved),
 //!   `fps`, `query`, `messages`, `error`, `fields`, `backend` and `adapter` (what wgpu
-//!   renders with: "webgpu" or "gl"), `b`, … (see [`Session::status`]).
+//!   renders with: "webgpu" or "gl"), `sliders`, `drawer_button`, `drawer_open` and `box`
+//!   (where the last frame drew the parameter sliders, the small-screen drawer's button
+//!   and A's box, in CSS px: [`super::places::Places`]), `b`, … (see [`Session::status`]).
 //! - `grainbox.set(key, value)` → changes a parameter as its slider does (also `scene`
 //!   and `seed`, which restart); returns `null`, or the error as a string.
 //! - `grainbox.run(bool)` plays or pauses; `grainbox.reset()` starts again from t = 0.

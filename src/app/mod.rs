@@ -23,6 +23,7 @@ pub mod lesson_bar;
 pub mod maps;
 pub mod measure;
 pub mod panel;
+pub mod places;
 pub mod plots;
 pub mod present;
 pub mod probe;
@@ -41,6 +42,8 @@ pub mod world;
 
 #[cfg(test)]
 mod classroom_tests;
+#[cfg(test)]
+mod slider_tests;
 #[cfg(test)]
 mod small_screen_tests;
 #[cfg(test)]
@@ -200,6 +203,7 @@ impl GrainboxApp {
             return;
         };
         keys::handle(&ctx, &mut session);
+        session.places.clear();
         let clock = self.clock;
         session.frame(&move || clock.elapsed().as_secs_f64());
 
@@ -248,6 +252,10 @@ impl GrainboxApp {
         egui::CentralPanel::default().show(ui, |ui| view::show(ui, &session, &mut self.view));
         let r = self.view.rect;
         session.view_rect = Some([r.min.x, r.min.y, r.max.x, r.max.y]);
+        session.places.sim_box = self
+            .view
+            .first_box
+            .map(|b| places::css_rect(b, ctx.zoom_factor()));
 
         self.exports(&ctx, &mut session, actions);
         self.announce(&mut session);

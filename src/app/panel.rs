@@ -6,6 +6,7 @@ use egui::{Color32, ComboBox, RichText, Slider, SliderClamping, Ui};
 
 use super::accuracy::{Convergence, Estimate, Preset, TARGET_RANGE, estimate};
 use super::measure::DT_RANGE;
+use super::places::SliderRow;
 use super::session::Session;
 use super::state::{DEFAULT_TRACERS, Layout, MAX_TRACERS, MapScale};
 use grainbox_core::params::{ParamKind, ParamSlider};
@@ -221,6 +222,14 @@ fn slider(ui: &mut Ui, session: &mut Session, key: ParamKey) -> bool {
     if let Some(hint) = super::keys::hint(key) {
         r = r.on_hover_text(hint);
     }
+    let row = SliderRow {
+        key,
+        range,
+        log,
+        integer: count,
+        value: v,
+    };
+    session.places.record_slider(ui, &r, row);
     if r.changed() {
         let value = if count {
             ParamValue::Count(v.round().max(0.0) as usize)

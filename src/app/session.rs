@@ -113,6 +113,9 @@ pub struct Session {
     pub view_rect: Option<[f32; 4]>,
     /// What the page's live region says ([`super::announce::Announcer`]), for `status()`.
     pub announced: String,
+    /// Where the last frame drew the parameter sliders, the drawer's button and A's box,
+    /// for `status()` (a browser test aims pointer and touch events at them).
+    pub places: super::places::Places,
     stepper: Stepper,
     last_frame: Option<f64>,
     window: RateWindow,
@@ -164,6 +167,7 @@ impl Session {
             graphics: None,
             view_rect: None,
             announced: String::new(),
+            places: super::places::Places::default(),
             reference: None,
             stepper: Stepper::default(),
             last_frame: None,
@@ -598,7 +602,8 @@ impl Session {
         }
     }
 
-    /// The status for tests and embedding (`window.grainbox.status()`), as JSON.
+    /// The status for tests and embedding (`window.grainbox.status()`), as JSON; with
+    /// [`Session::places`] as its keys `sliders`, `drawer_button`, `drawer_open` and `box`.
     pub fn status(&self) -> serde_json::Value {
         let world = |w: &World| {
             let snap = w.measure.snapshot();
@@ -643,6 +648,9 @@ impl Session {
             map.insert("racing".into(), serde_json::json!(self.racing()));
             map.insert("reference".into(), self.reference_status());
             map.insert("view".into(), serde_json::json!(self.view_rect));
+            if let serde_json::Value::Object(places) = serde_json::json!(self.places) {
+                map.extend(places);
+            }
             map.insert("scene".into(), serde_json::json!(self.settings.scene));
             map.insert("seed".into(), serde_json::json!(self.settings.seed));
             map.insert(

@@ -98,6 +98,9 @@ pub struct ViewCache {
     pub rect: Rect,
     /// The maps drawn last frame, as (simulation index, kind) (for tests).
     pub drawn: Vec<(usize, MapKind)>,
+    /// Screen rectangle of A's box in the first pane last frame, as shown (walls and
+    /// base, up to the cut), points (for `status()`).
+    pub first_box: Option<Rect>,
     /// The height the view is cut at, mm (None: the whole box), and the box (lx, ly) it
     /// was found for.
     pub top: Option<(f64, (f64, f64))>,
@@ -113,6 +116,7 @@ impl Default for ViewCache {
             contours: HashMap::new(),
             rect: Rect::NOTHING,
             drawn: Vec::new(),
+            first_box: None,
             top: None,
             pinned: None,
         }
@@ -171,6 +175,7 @@ pub fn show(ui: &mut Ui, session: &Session, cache: &mut ViewCache) {
     let probe_at = response.hover_pos().or(cache.pinned);
     cache.rect = rect;
     cache.drawn.clear();
+    cache.first_box = None;
     let s = &session.settings;
     let worlds: Vec<(&str, &World)> = std::iter::once(("A", &session.a))
         .chain(session.b.as_ref().map(|b| ("B", b)))
@@ -304,6 +309,9 @@ fn draw_pane(ui: &Ui, job: &PaneJob<'_>, cache: &mut ViewCache) {
     // What lies above the cut is not drawn.
     let (x0, x1, y0, y1) = extent_to(sim.geometry(), top);
     let shown = t.rect(x0, x1, y0, y1);
+    if world_index == 0 && cache.first_box.is_none() {
+        cache.first_box = Some(shown);
+    }
     let inside = painter.with_clip_rect(shown.expand(2.0));
 
     // Maps first; two maps share the box: density left of the middle, temperature right.
