@@ -218,7 +218,13 @@ fn slider(ui: &mut Ui, session: &mut Session, key: ParamKey) -> bool {
     if count {
         s = s.integer();
     }
-    let mut r = ui.add(s);
+    // An id of its own: egui follows a drag by the widget's id, and an automatic id
+    // (even under push_id) counts the widgets above it, so a drag that cleared an error
+    // line above the sliders (or showed one) would lose its slider after one step.
+    let id = ui.scope_id().with(("param-slider", key.name()));
+    let mut r = ui
+        .scope_builder(egui::UiBuilder::new().scope_id(id), |ui| ui.add(s))
+        .inner;
     if let Some(hint) = super::keys::hint(key) {
         r = r.on_hover_text(hint);
     }

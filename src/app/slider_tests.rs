@@ -102,12 +102,38 @@ fn dragging_the_frequency_slider_changes_the_running_simulation() {
     let step = step_at(&p, target);
     let f = s.a.sim.params().freq;
     assert!(
-        (f - target).abs() <= 1.5 * step,
+        (f - target).abs() <= 1.001 * step,
         "f = {f} Hz after a drag to {target} (from {before}; a step is {step:.3} Hz)"
     );
     assert_eq!(s.settings.params.freq, f);
     assert_eq!(s.a.sim.time(), t, "changed live, not restarted");
     assert!(super::url::query_from_settings(&s.settings).contains(&format!("freq={f}")));
+}
+
+/// A refused change shows its error above the sliders; the next drag clears it, which
+/// moves the sliders up a line: the drag must go on all the same (egui follows a drag by
+/// the widget's id, which must not depend on what is shown above it).
+#[test]
+fn a_drag_that_clears_an_error_goes_the_whole_way() {
+    let mut h = harness("", small_paused());
+    h.run_steps(2);
+    assert!(
+        h.state()
+            .session()
+            .set(grainbox_core::ParamKey::N, 900_000)
+            .is_err()
+    );
+    h.run_steps(2);
+    let p = place(&h, "alpha_w");
+    drag(&mut h, pos2(p.x_of(0.7), p.y()), pos2(p.x_of(0.95), p.y()));
+    let app = h.state();
+    let s = app.session();
+    assert!(s.error.is_none(), "the error is cleared");
+    let a = s.a.sim.params().alpha_w;
+    assert!(
+        (a - 0.95).abs() <= step_at(&p, 0.95) * 1.001,
+        "α_w = {a} after a drag to 0.95"
+    );
 }
 
 #[test]
@@ -211,7 +237,7 @@ fn on_a_phone_a_tap_opens_the_drawer_and_a_finger_moves_alpha_w() {
     swipe(&mut h, pos2(p.x_of(0.7), p.y()), pos2(p.x_of(0.95), p.y()));
     let a = h.state().session().a.sim.params().alpha_w;
     assert!(
-        (a - 0.95).abs() <= 1.5 * step_at(&p, 0.95),
+        (a - 0.95).abs() <= 1.001 * step_at(&p, 0.95),
         "α_w = {a} after a swipe to 0.95"
     );
 }
