@@ -125,8 +125,14 @@ export async function launchChromium(flags) {
  *   `graphicsInfo`);
  * - `status()`: `window.grainbox.status()` if the app provides it, else null.
  */
-export async function loadApp(browser, url, { timeout = START_TIMEOUT_MS, viewport, beforeGoto } = {}) {
-  const page = await browser.newPage({ viewport: viewport ?? { width: 1024, height: 768 } });
+export async function loadApp(
+  browser,
+  url,
+  { timeout = START_TIMEOUT_MS, viewport, beforeGoto, pageOptions = {} } = {},
+) {
+  // pageOptions: more of playwright's newPage options, e.g. a phone's
+  // `{ hasTouch: true, isMobile: true }`.
+  const page = await browser.newPage({ viewport: viewport ?? { width: 1024, height: 768 }, ...pageOptions });
   // E.g. CPU throttling, which must be on before the page starts loading.
   if (beforeGoto) await beforeGoto(page);
   const consoleMessages = [];
@@ -214,6 +220,102 @@ export async function grainboxStatus(page) {
     const status = hook();
     return typeof status === 'string' ? JSON.parse(status) : status;
   });
+}
+
+// ---------------------------------------------------------------------------------------
+// Real input on the app's controls, aimed at where `status()` says the last frame drew
+// them (src/app/places.rs): `sliders[key]` = { rect, travel, min, max, log, integer,
+// value, visible }, rectangles [x0, y0, x1, y1] in CSS px; `drawer_button` likewise.
+
+/** Resolves after `n` animation frames of the page (eframe draws in one; at a few frames
+ *  per second on a software GPU this is what "wait for the next frame" takes). */
+export async function afterFrames(page, n = 2) {
+  await page.evaluate(
+    (n) =>
+      new Promise((done) => {
+        const next = (k) => (k === 0 ? done() : requestAnimationFrame(() => next(k - 1)));
+        next(n);
+      }),
+    n,
+  );
+}
+
+/** The x (CSS px) of a slider's handle centre for `value`: linear along `place.travel`,
+ *  or by decades for a logarithmic slider, as egui maps them (clamped to the rail). */
+export function sliderX(place, value) {
+  const { min, max, log, travel: [a, b] } = place;
+  const t = log
+    ? (Math.log(Math.max(value, min)) - Math.log(min)) / (Math.log(max) - Math.log(min))
+    : (value - min) / (max - min);
+  return a + (b - a) * Math.min(1, Math.max(0, t));
+}
+
+/** The change of value one CSS px of a slider's rail makes near `value` ("one step": a
+ *  pointer lands within a pixel, egui picks the roundest value there). */
+export function sliderStep(place, value) {
+  const { min, max } = place;
+  const dv = 1e-3 * (max - min);
+  const [lo, hi] = [Math.max(min, value - dv), Math.min(max, value + dv)];
+  return (hi - lo) / Math.abs(sliderX(place, hi) - sliderX(place, lo));
+}
+
+/** The middle of a rectangle [x0, y0, x1, y1]. */
+export function centre([x0, y0, x1, y1]) {
+  return { x: 0.5 * (x0 + x1), y: 0.5 * (y0 + y1) };
+}
+
+/** Points from `from` to `to` in `steps` equal moves (not including `from`). */
+function path(from, to, steps) {
+  return Array.from({ length: steps }, (_, i) => {
+    const f = (i + 1) / steps;
+    return { x: from.x + f * (to.x - from.x), y: from.y + f * (to.y - from.y) };
+  });
+}
+
+/**
+ * Drags the handle of the slider `place` (from `status().sliders`) to `value` with the
+ * mouse: presses on the handle where it stands, moves in `steps` steps, each in a frame
+ * of its own, and lets go after the last has been drawn. Resolves to the x it let go at
+ * (eframe runs a frame at once on pointerdown and pointerup; the moves wait for the next).
+ */
+export async function mouseDragSlider(page, place, value, steps = 2) {
+  const from = { x: sliderX(place, place.value), y: centre(place.rect).y };
+  const to = { x: sliderX(place, value), y: from.y };
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  for (const [i, p] of path(from, to, steps).entries()) {
+    await page.mouse.move(p.x, p.y);
+    await afterFrames(page, i + 1 === steps ? 2 : 1);
+  }
+  await page.mouse.up();
+  return to.x;
+}
+
+/** A CDP session of `page` for raw touch input (`Input.dispatchTouchEvent`); the page
+ *  must have been opened with `hasTouch: true`. */
+export async function touchSession(page) {
+  return page.context().newCDPSession(page);
+}
+
+/**
+ * Drags the slider `place` to `value` with one finger, as a phone reports it: CDP
+ * `Input.dispatchTouchEvent` touchStart on the handle, touchMoves, touchEnd, each in a
+ * frame of its own, the end after the last move has been drawn. Resolves to the x the
+ * finger lifted at.
+ */
+export async function touchDragSlider(page, cdp, place, value, steps = 2) {
+  const from = { x: sliderX(place, place.value), y: centre(place.rect).y };
+  const to = { x: sliderX(place, value), y: from.y };
+  const touch = (type, p) =>
+    cdp.send('Input.dispatchTouchEvent', { type, touchPoints: p ? [{ x: p.x, y: p.y, id: 1 }] : [] });
+  await touch('touchStart', from);
+  await afterFrames(page, 1);
+  for (const [i, p] of path(from, to, steps).entries()) {
+    await touch('touchMove', p);
+    await afterFrames(page, i + 1 === steps ? 2 : 1);
+  }
+  await touch('touchEnd', null);
+  return to.x;
 }
 
 // ---------------------------------------------------------------------------------------

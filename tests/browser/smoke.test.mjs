@@ -1,8 +1,10 @@
 // Test of the web build on the real page: the app starts in headless Chromium, once on
 // WebGL2 and once on WebGPU (both on SwiftShader, a software GPU); the opened experiment
 // settles, averages and converges to two rolls going down along the walls, drawn inside
-// the simulation view, and says so in a hidden ARIA live region; α_w = 1 kills the
-// convection; it logs no error; and in a browser
+// the simulation view (ψ > 0 contours in the half of the box status() says, ψ < 0 in the
+// other), and says so in a hidden ARIA live region; α_w = 1 kills the convection; the real
+// sliders, dragged with the mouse (α_w, tilt, frequency, N) and on a phone with a finger
+// in the drawer (α_w), change the running simulation; it logs no error; and in a browser
 // with neither WebGPU nor WebGL2 it says so on the page instead of spinning forever.
 //
 //   node --test tests/browser/smoke.test.mjs       (scripts/test runs it after trunk build)
@@ -26,14 +28,19 @@ import {
   WEBGL2_FLAGS,
   WEBGPU_FLAGS,
   assertNotBlank,
+  centre,
   colourStats,
   countNear,
   crop,
   decodePng,
   launchChromium,
   loadApp,
+  mouseDragSlider,
   openApp,
   serveDir,
+  sliderStep,
+  touchDragSlider,
+  touchSession,
 } from './lib.mjs';
 
 const REPO = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -177,6 +184,7 @@ for (const run of RUNS) {
       assert.ok(counts.psiPos > 200, `the left roll's contours: ${counts.psiPos} px`);
       assert.ok(counts.psiNeg > 200, `the right roll's contours: ${counts.psiNeg} px`);
       assert.ok(counts.arrows > 200, `the velocity arrows: ${counts.arrows} px`);
+      rollsWhereStatusSays(decodePng(png), status, scale, run.name);
     });
 
     // Between elastic walls the mean flow vanishes only slowly: a minute's average keeps
@@ -306,12 +314,21 @@ for (const run of RUNS) {
       }
     });
 
+    let phone = null; // the 390×844 page, a touch screen, kept for the drawer's test
+
     test('on a phone and a tablet the simulation view fills the screen', async (t) => {
       if (run.name !== RUNS[0].name) return t.skip(`backend-independent: checked on ${RUNS[0].name}`);
-      // Phone portrait, phone landscape, tablet portrait: the view spans ≥ 85 % of the
+      // Phone landscape, tablet portrait, phone portrait: the view spans ≥ 85 % of the
       // screen's width in portrait and of its height in landscape (the panel a drawer).
-      for (const [width, height] of [[390, 844], [844, 390], [768, 1024]]) {
-        const fresh = await openApp(browser, server.url, { viewport: { width, height } });
+      // The phone in portrait, a touch screen, comes last: its page stays open for the
+      // next test.
+      for (const [width, height] of [[844, 390], [768, 1024], [390, 844]]) {
+        const touch = width === 390;
+        const fresh = await openApp(browser, server.url, {
+          viewport: { width, height },
+          pageOptions: touch ? { hasTouch: true, isMobile: true } : {},
+        });
+        let keep = false;
         try {
           const status = await waitForStatus(
             fresh,
@@ -327,12 +344,130 @@ for (const run of RUNS) {
           );
           assert.ok(share >= 0.85, `${width}×${height}: the view spans ${(100 * share).toFixed(0)} % of the ${side}`);
           assert.deepEqual(fresh.errors(), []);
+          keep = touch;
         } finally {
-          await fresh.page.close();
+          if (keep) phone = fresh;
+          else await fresh.page.close();
         }
       }
     });
+
+    test('on a phone, a tap opens the drawer and a finger drags the α_w slider', async (t) => {
+      if (run.name !== RUNS[0].name) return t.skip(`backend-independent: checked on ${RUNS[0].name}`);
+      if (!phone) return t.skip('no 390×844 page (the test of the phone view failed)');
+      const started = Date.now();
+      try {
+        await withSeedOnFailure(phone, async () => {
+          let status = await waitForStatus(phone, (s) => s.sim_time > 0 && s.drawer_button !== null);
+          assert.equal(status.drawer_open, false, 'the drawer starts shut');
+          assert.equal(status.sliders.alpha_w, undefined, 'no slider drawn while it is shut');
+          const at = centre(status.drawer_button);
+          await phone.page.touchscreen.tap(at.x, at.y);
+          status = await waitForStatus(phone, (s) => s.drawer_open === true && s.sliders.alpha_w?.visible, 10_000);
+          const cdp = await touchSession(phone.page);
+          const opened = Date.now();
+          await dragAndCheck(phone, 'alpha_w', 0.95, (page, place, value) => touchDragSlider(page, cdp, place, value));
+          console.log(`# ${run.name}: phone: the drawer open after ${opened - started} ms, the touch drag took ${Date.now() - opened} ms`);
+          assert.deepEqual(phone.errors(), []);
+        });
+      } finally {
+        await phone.page.close();
+        phone = null;
+      }
+    });
+
+    // The sliders themselves, with real pointer events where status().sliders says the
+    // last frame drew them: each move reaches the running simulation (no restart).
+    test('dragging the α_w, tilt, frequency and N sliders with the mouse changes the running simulation', async (t) => {
+      if (run.name !== RUNS[0].name) return t.skip(`backend-independent: checked on ${RUNS[0].name}`);
+      if (!app) return t.skip('the app did not start');
+      await withSeedOnFailure(app, async () => {
+        for (const [key, value] of [['alpha_w', 0.95], ['alpha_w', 0.7], ['tilt', 0.12], ['freq', 60], ['n', 1500]]) {
+          const { status } = await dragAndCheck(app, key, value, mouseDragSlider);
+          if (key === 'n') assert.equal(status.n, status.params.n, 'the disks are in the simulation');
+        }
+        assert.deepEqual(app.errors(), [], 'page errors or console errors');
+      });
+    });
   });
+}
+
+/**
+ * Drags the slider of `key` to `value` with `drag(page, place, value)` (mouseDragSlider or
+ * a touch drag) and waits until status().params[key] is within one slider step of it;
+ * checks that the simulation went on (its clock did not restart). Resolves to the
+ * status then and the place dragged.
+ */
+async function dragAndCheck(app, key, value, drag) {
+  const before = await waitForStatus(app, (s) => s.sliders?.[key]?.visible === true, 10_000);
+  const place = before.sliders[key];
+  const step = sliderStep(place, value);
+  const near = (s) => Math.abs(s.params[key] - value) <= step * 1.001 + 1e-12;
+  const started = Date.now();
+  await drag(app.page, place, value);
+  const status = await waitForStatus(app, near, 10_000).catch(async (e) => {
+    const now = await app.status();
+    throw new Error(
+      `${key}: dragged to ${value} (a step is ${step.toPrecision(3)}), status says ${now?.params?.[key]} ` +
+        `(was ${before.params[key]}; slider ${JSON.stringify(place)})\n${e.message.slice(0, 300)}`,
+    );
+  });
+  console.log(
+    `# ${key}: slider dragged ${before.params[key]} → ${value}: status ${status.params[key]} ` +
+      `(step ${step.toPrecision(3)}), t ${before.sim_time.toFixed(2)} → ${status.sim_time.toFixed(2)} s, ` +
+      `${Date.now() - started} ms`,
+  );
+  assert.ok(status.sim_time >= before.sim_time, `${key}: changed live, not restarted`);
+  assert.equal(status.seed, before.seed, `${key}: same seed`);
+  return { status, place };
+}
+
+/** Runs `body`; if it throws, adds the app's seed and simulated time to the error. */
+async function withSeedOnFailure(app, body) {
+  try {
+    await body();
+  } catch (e) {
+    const s = await app.status().catch(() => null);
+    e.message += `\n(seed ${s?.seed}, simulated time ${s?.sim_time?.toFixed(3)} s, scene ${s?.scene})`;
+    throw e;
+  }
+}
+
+/**
+ * Where the rolls are in the screenshot `image` (decoded), against the senses
+ * status().fields reports: ψ = −∫ p_y dx from the left wall (crates/grainbox-measure,
+ * analysis.rs), so a gas going down along the left wall makes ψ > 0 (PSI_POS) in the left
+ * half of the box and, going down along the right wall, ψ < 0 (PSI_NEG) in the right
+ * half; going up, the other way round. Most pixels of each colour must lie in their half
+ * (the box as status().box gives it, split at its middle).
+ */
+function rollsWhereStatusSays(image, status, scale, name) {
+  const f = status.fields;
+  const [x0, y0, x1, y1] = status.box.map((v) => v * scale);
+  const mid = 0.5 * (x0 + x1);
+  const left = crop(image, [x0, y0, mid, y1]);
+  const right = crop(image, [mid, y0, x1, y1]);
+  const expected = {
+    left: f.side_flow_left === 'down' ? 'psiPos' : 'psiNeg',
+    right: f.side_flow_right === 'down' ? 'psiNeg' : 'psiPos',
+  };
+  const n = {
+    psiPos: { left: countNear(left, PSI_POS), right: countNear(right, PSI_POS) },
+    psiNeg: { left: countNear(left, PSI_NEG), right: countNear(right, PSI_NEG) },
+  };
+  console.log(`# ${name}: rolls by half of the box ${JSON.stringify({ box: status.box, senses: [f.side_flow_left, f.side_flow_right], expected, n })}`);
+  assert.ok(['down', 'up'].includes(f.side_flow_left) && ['down', 'up'].includes(f.side_flow_right), 'both senses known');
+  assert.notEqual(expected.left, expected.right, 'two counter-rotating rolls');
+  for (const [half, colour] of Object.entries(expected)) {
+    const c = n[colour];
+    const share = c[half] / (c.left + c.right);
+    assert.ok(
+      share >= 0.8,
+      `${colour} (${colour === 'psiPos' ? 'ψ > 0' : 'ψ < 0'}) contours: ${(100 * share).toFixed(0)} % in the ` +
+        `${half} half (${c.left} px left, ${c.right} px right), the gas going ${f[`side_flow_${half}`]} ` +
+        `along the ${half} wall (seed ${status.seed}, t = ${status.sim_time.toFixed(2)} s)`,
+    );
+  }
 }
 
 /** Polls `window.grainbox.status()` until `accept(status)` holds; throws with the last
