@@ -894,10 +894,25 @@ mod tests {
         let s = Session::new(small());
         let v = s.status();
         for key in [
-            "sim_time", "events", "n", "params", "fps", "query", "messages",
+            "sim_time",
+            "events",
+            "n",
+            "params",
+            "fps",
+            "query",
+            "messages",
+            "sliders",
+            "drawer_button",
+            "drawer_open",
+            "box",
         ] {
             assert!(v.get(key).is_some(), "no {key} in {v}");
         }
+        assert_eq!(
+            v["sliders"],
+            serde_json::json!({}),
+            "no frame drew a slider yet"
+        );
         assert_eq!(v["n"], 200);
         assert_eq!(v["params"]["alpha_w"], 0.7);
     }
