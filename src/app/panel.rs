@@ -6,6 +6,7 @@ use egui::{Color32, ComboBox, RichText, Slider, SliderClamping, Ui};
 
 use super::accuracy::{Convergence, Estimate, Preset, TARGET_RANGE, estimate};
 use super::measure::DT_RANGE;
+use super::places::SliderRow;
 use super::session::Session;
 use super::state::{DEFAULT_TRACERS, Layout, MAX_TRACERS, MapScale};
 use grainbox_core::params::{ParamKind, ParamSlider};
@@ -217,10 +218,24 @@ fn slider(ui: &mut Ui, session: &mut Session, key: ParamKey) -> bool {
     if count {
         s = s.integer();
     }
-    let mut r = ui.add(s);
+    // An id of its own: egui follows a drag by the widget's id, and an automatic id
+    // (even under push_id) counts the widgets above it, so a drag that cleared an error
+    // line above the sliders (or showed one) would lose its slider after one step.
+    let id = ui.scope_id().with(("param-slider", key.name()));
+    let mut r = ui
+        .scope_builder(egui::UiBuilder::new().scope_id(id), |ui| ui.add(s))
+        .inner;
     if let Some(hint) = super::keys::hint(key) {
         r = r.on_hover_text(hint);
     }
+    let row = SliderRow {
+        key,
+        range,
+        log,
+        integer: count,
+        value: v,
+    };
+    session.places.record_slider(ui, &r, row);
     if r.changed() {
         let value = if count {
             ParamValue::Count(v.round().max(0.0) as usize)
