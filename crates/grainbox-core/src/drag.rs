@@ -127,6 +127,7 @@ pub fn e_phi(z: f64) -> f64 {
 /// from exp.
 #[inline(always)]
 pub fn factors(z: f64) -> (f64, f64, f64) {
+    crate::evals::count_eval!(crate::evals::Eval::Drag);
     if z < 1.0 {
         let f2 = series(z, &C_E2);
         let f1 = 1.0 - z * f2;

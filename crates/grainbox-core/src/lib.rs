@@ -37,6 +37,7 @@ pub mod drag;
 mod drag_frame;
 pub mod dynamics;
 pub mod effects;
+pub mod evals;
 #[cfg(feature = "event-timing")]
 pub mod event_timing;
 pub mod flight;

@@ -286,6 +286,7 @@ impl Simulation {
         }
         let mut v = v;
         let pressed = support.filter(|s| s.push > 0.0);
+        crate::evals::count_eval!(crate::evals::Eval::Resting, if self.effects.resting);
         if !self.effects.resting {
             if let Some(s) = pressed {
                 v = self.hop_guard(v, s).0;

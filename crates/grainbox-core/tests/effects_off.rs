@@ -6,24 +6,14 @@
 //! whatever they are set to. An off effect that still evaluated something on its knobs
 //! (a friction tick, a piston phase, a collapse guard's test) would show up here.
 
+mod common;
+
+use common::every_scene;
 use grainbox_core::effects::{Base, Effects};
-use grainbox_core::scenes;
 use grainbox_core::{BaseModel, EventCounters, NoSampler, SimParams, Simulation};
 
 /// Events each run takes: a few simulated seconds of every scene.
 const EVENTS: u64 = 100_000;
-
-/// Every built-in scene's parameters, and those of the first two members of its sweep.
-fn every_scene() -> Vec<(String, SimParams)> {
-    let mut all = Vec::new();
-    for s in scenes::all() {
-        all.push((s.name.to_owned(), s.params));
-        for (label, p) in s.members.iter().take(2) {
-            all.push((format!("{} {label}", s.name), *p));
-        }
-    }
-    all
-}
 
 /// What a run of `p` from seed 1 did: its event counts, its state's hash, its time.
 fn run(p: SimParams) -> (EventCounters, u64, f64) {

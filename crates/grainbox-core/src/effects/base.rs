@@ -182,13 +182,16 @@ impl LocalEffect for Base {
             ..
         } = touch;
         match self {
-            Self::Thermal { temperature } => Some(Bounce {
-                v: (
-                    vx,
-                    rng.wall_flux_speed(*temperature).max(guard.floor_speed(g)),
-                ),
-                support: None,
-            }),
+            Self::Thermal { temperature } => {
+                crate::evals::count_eval!(crate::evals::Eval::ThermalDraw);
+                Some(Bounce {
+                    v: (
+                        vx,
+                        rng.wall_flux_speed(*temperature).max(guard.floor_speed(g)),
+                    ),
+                    support: None,
+                })
+            }
             Self::Elastic => Some(Bounce {
                 v: (vx, -vy),
                 support: Some(Support {

@@ -59,6 +59,7 @@ impl DiskDisk {
         // still approaches, by at least nothing.
         let vn = vn.min(-0.0);
         let since = now - a.last.max(b.last);
+        crate::evals::count_eval!(crate::evals::Eval::DiskRestitution, if self.restitution.is_dissipative());
         let alpha = self.restitution.coefficient(guard, -vn, since);
         let mut k = 0.5 * (1.0 + alpha) * vn;
         // The last bit of the largest velocity component: a kick that falls short by

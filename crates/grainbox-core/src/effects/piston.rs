@@ -110,6 +110,7 @@ impl Piston {
     /// `flight`, touches the piston, or an earlier time to look again
     /// ([`Piston::search`]); [`NEVER`] when there is no contact within `cap` s.
     pub fn contact_time(&self, y: f64, vy: f64, flight: Flight, now: f64, cap: f64) -> f64 {
+        crate::evals::count_eval!(crate::evals::Eval::PistonSearch);
         match self.search(y, vy, flight, now, cap) {
             Found::Root(t) | Found::Budget(t) => t,
             Found::Clear => NEVER,

@@ -20,6 +20,7 @@ pub struct SideWall {
 impl LocalEffect for SideWall {
     #[inline(always)]
     fn contact_time(&self, d: &Disk, flight: Flight, _now: f64, _cap: f64) -> f64 {
+        crate::evals::count_eval!(crate::evals::Eval::TiltedWall, if self.plane.ny != 0.0);
         self.plane.contact_time(d.x, d.y, d.vx, d.vy, flight)
     }
 
@@ -32,6 +33,7 @@ impl LocalEffect for SideWall {
         let p = &self.plane;
         let vn = p.nx * touch.vx + p.ny * touch.vy;
         let push = touch.g * p.ny; // gravity towards the wall, when positive
+        crate::evals::count_eval!(crate::evals::Eval::WallRestitution, if self.restitution.is_dissipative());
         let out = if vn < 0.0 {
             -self.restitution.coefficient(touch.guard, -vn, touch.since) * vn
         } else {

@@ -17,6 +17,7 @@ pub struct TopWall {
 impl LocalEffect for TopWall {
     #[inline(always)]
     fn contact_time(&self, d: &Disk, flight: Flight, _now: f64, _cap: f64) -> f64 {
+        crate::evals::count_eval!(crate::evals::Eval::TopWall);
         self.plane.contact_time(d.x, d.y, d.vx, d.vy, flight)
     }
 

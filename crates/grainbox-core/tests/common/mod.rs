@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 use grainbox_core::effects::MIN_HOP;
+use grainbox_core::scenes;
 use grainbox_core::{BaseModel, Gravity, NoSampler, RunEnd, Sampler, SimParams, Simulation};
 
 /// Dense or dilute disks without gravity at packing fraction `nu` in a square box with
@@ -133,4 +134,17 @@ pub fn run_checked(sim: &mut Simulation, events: u64, chunks: u64) {
         margin = margin.min(dt / min_dt);
     }
     eprintln!("{events} events: each chunk took ≥ {margin:.3} times the least time");
+}
+
+/// Every built-in scene's parameters, and those of the first two members of its sweep,
+/// each with its name.
+pub fn every_scene() -> Vec<(String, SimParams)> {
+    let mut all = Vec::new();
+    for s in scenes::all() {
+        all.push((s.name.to_owned(), s.params));
+        for (label, p) in s.members.iter().take(2) {
+            all.push((format!("{} {label}", s.name), *p));
+        }
+    }
+    all
 }

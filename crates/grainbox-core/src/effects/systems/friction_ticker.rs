@@ -45,6 +45,7 @@ impl SystemEffect for FrictionTicker {
     /// One tick at the current time: every velocity times exp(−γ·dt); the next tick
     /// `dt` s later.
     fn run(self, sim: &mut Simulation) {
+        crate::evals::count_eval!(crate::evals::Eval::FrictionTick);
         let factor = self.factor;
         sim.change_all_velocities(|vx, vy| (vx * factor, vy * factor));
         sim.systems.friction_ticker.next = sim.now + self.dt;
