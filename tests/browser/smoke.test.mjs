@@ -189,18 +189,34 @@ for (const run of RUNS) {
 
     // Between elastic walls the mean flow vanishes only slowly: a minute's average keeps
     // 0–12 mm/s of rolls that come and go (a 300 s average: 2.6 ± 3.0 mm/s, against
-    // 26–28 mm/s with α_w = 0.7). So: no significant roll, the picture not called a flow,
-    // and the intensity below half the convecting one.
+    // 26–28 mm/s with α_w = 0.7). So: once converged and within PICTURE_MS more of
+    // averaging, no significant roll, the picture not called a flow, and the intensity
+    // below half the convecting one.
     test('elastic walls kill the convection: no roll, the intensity falls', async (t) => {
       if (!app || convecting === null) return t.skip('no converged experiment to compare with');
       const set = (v) => app.page.evaluate((v) => window.grainbox.set('alpha_w', v), v);
       assert.equal(await set(1), null);
       try {
-        const status = await waitForStatus(
-          app,
-          (s) => s.phase === 'converged' && s.params.alpha_w === 1,
-          PICTURE_MS,
-        );
+        const converged = (s) => s.phase === 'converged' && s.params.alpha_w === 1;
+        await waitForStatus(app, converged, PICTURE_MS);
+        // A roll that comes and goes can outlast the first converged average (a minute's
+        // average keeps 0–12 mm/s of them, once 18.6 mm/s was seen): the picture goes on
+        // averaging, so wait for it to lose them, as a class watching would. A roll the
+        // walls really drive never goes.
+        let status;
+        try {
+          status = await waitForStatus(
+            app,
+            (s) => converged(s) && s.fields.cells === 0 && s.fields.intensity < 0.5 * convecting,
+            PICTURE_MS,
+          );
+        } catch (e) {
+          const last = await app.status();
+          throw new Error(
+            `rolls stay between elastic walls (convecting ${convecting} mm/s; seed ${last?.seed}, ` +
+              `t = ${last?.sim_time} s): ${JSON.stringify(last?.fields)}`,
+          );
+        }
         const f = status.fields;
         console.log(`# ${run.name}: after alpha_w = 1: phases ${JSON.stringify(status.phases)}, ${JSON.stringify(f)}`);
         assert.deepEqual(status.phases.map((p) => p.phase), ['settling', 'averaging', 'converged']);
