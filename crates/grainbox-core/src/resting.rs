@@ -273,7 +273,25 @@ impl Simulation {
     /// once is plastic on the others); then it comes to rest if it is held and either slow
     /// (below the rest speed) or rattling in a cup (its previous collision less than ½·tc
     /// ago, and too slow to climb out). Otherwise the new velocity is recorded.
+    #[inline(always)]
     pub(super) fn land(
+        &mut self,
+        i: usize,
+        v: (f64, f64),
+        support: Option<Support>,
+        last: f64,
+    ) -> Landing {
+        if !self.effects.resting && support.is_none() {
+            // Nothing can rest and nothing presses: the new velocity, no more (a gas's
+            // collisions, inline).
+            self.kick(i, v.0, v.1);
+            return Landing::Flying(v);
+        }
+        self.land_where_resting(i, v, support, last)
+    }
+
+    /// [`Simulation::land`] where disks may rest, or a support presses the disk.
+    fn land_where_resting(
         &mut self,
         i: usize,
         v: (f64, f64),
