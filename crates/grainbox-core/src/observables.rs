@@ -2,12 +2,13 @@
 //! with their time integrals. Between events every disk in flight falls on a parabola, so
 //! its part of each sum is a polynomial in time (under exact friction, a combination of
 //! e^(−γt), τ and φ: [`crate::drag`]); a disk at rest on a fixed floor adds a
-//! constant, and one riding the piston a sinusoid. The integrals are therefore exact, and
+//! constant, and one riding a moving base (the piston) what that base says
+//! ([`Base::riding_integrals`]). The integrals are therefore exact, and
 //! events add their jumps. O(1) per event, and only when a run asks for it
 //! ([`crate::Simulation::enable_observables`]).
 
 use crate::drag;
-use crate::effects::Piston;
+use crate::effects::Base;
 use crate::flight::Flight;
 
 /// Running sums at local time `t`.
@@ -38,15 +39,16 @@ pub struct Observables {
 }
 
 impl Observables {
-    /// The riding disks' part of (kinetic, momentum_y, height) at local time `t`.
-    fn riding_part(&self, piston: Option<&Piston>, t: f64) -> (f64, f64, f64) {
-        match piston {
-            Some(p) if self.riding > 0.0 => {
-                let v = p.velocity(t);
+    /// The riding disks' part of (kinetic, momentum_y, height) at local time `t` on the
+    /// moving base `base`.
+    fn riding_part(&self, base: Option<&Base>, t: f64) -> (f64, f64, f64) {
+        match base {
+            Some(b) if self.riding > 0.0 => {
+                let v = b.velocity(t);
                 (
                     0.5 * self.riding * v * v,
                     self.riding * v,
-                    self.riding_height + self.riding * p.height(t),
+                    self.riding_height + self.riding * b.height(t),
                 )
             }
             _ => (0.0, 0.0, 0.0),
@@ -54,35 +56,25 @@ impl Observables {
     }
 
     /// Moves the sums from their time to `t` with the disks in flight flying by `flight`,
-    /// integrating on the way; `piston` is the base when it is one (the riding disks move
-    /// with it).
+    /// integrating on the way; `base` is the moving base
+    /// ([`crate::effects::Effects::moving_base`]), which the riding disks move with.
     #[inline]
-    pub fn advance(&mut self, t: f64, flight: Flight, piston: Option<&Piston>) {
+    pub fn advance(&mut self, t: f64, flight: Flight, base: Option<&Base>) {
         let g = flight.g;
         let dt = t - self.t;
         if dt == 0.0 {
             return;
         }
-        let (kr0, pr0, sr0) = self.riding_part(piston, self.t);
-        let (kr1, pr1, sr1) = self.riding_part(piston, t);
-        // A piston that does not move: the riding part is constant.
-        let (mut kr_int, mut sr_int) = (kr0 * dt, sr0 * dt);
-        if let Some(p) = piston
-            && self.riding > 0.0
-            && p.omega > 0.0
-        {
-            // ∫ ½ R (Aω cos θ)² dt and ∫ (H + R A sin θ) dt over θ = ω t + φ0.
-            let w = p.omega;
-            let (th0, th1) = (w * self.t + p.phase0, w * t + p.phase0);
-            let aw = p.amp * w;
-            kr_int = 0.5
-                * self.riding
-                * aw
-                * aw
-                * (0.5 * dt + (libm::sin(2.0 * th1) - libm::sin(2.0 * th0)) / (4.0 * w));
-            sr_int = self.riding_height * dt
-                + self.riding * p.amp * (libm::cos(th0) - libm::cos(th1)) / w;
+        let (kr0, pr0, sr0) = self.riding_part(base, self.t);
+        let (kr1, pr1, sr1) = self.riding_part(base, t);
+        // A base that does not move: the riding part is constant.
+        let (kr_int, sr_int) = match base {
+            Some(b) if self.riding > 0.0 => {
+                b.riding_integrals(self.riding, self.riding_height, (self.t, t))
+            }
+            _ => None,
         }
+        .unwrap_or((kr0 * dt, sr0 * dt));
         let (k, p, s, n) = (
             self.kinetic - kr0,
             self.momentum_y - pr0,

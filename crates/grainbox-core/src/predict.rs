@@ -309,7 +309,7 @@ impl Simulation {
             ry: f.y - r.y,
             v: (f.vx, f.vy),
             flight: self.effects.flight(),
-            piston: self.effects.base().and_then(|b| b.piston()),
+            base: self.effects.moving_base(),
             now: self.now,
         }
     }

@@ -514,8 +514,7 @@ impl Simulation {
             self.now = t;
         }
         if let Some(obs) = &mut self.observables {
-            let piston = self.effects.base().and_then(|b| b.piston());
-            obs.advance(self.now, self.effects.flight(), piston);
+            obs.advance(self.now, self.effects.flight(), self.effects.moving_base());
         }
     }
 
@@ -848,9 +847,9 @@ impl Simulation {
             ..Impulses::default()
         };
         self.impulses.given[LocalKind::Base as usize] = -self.resting_support();
-        let piston = self.effects.base().and_then(|b| b.piston());
+        let base = self.effects.moving_base();
         if let Some(obs) = &mut self.observables {
-            obs.advance(self.now, self.effects.flight(), piston);
+            obs.advance(self.now, self.effects.flight(), base);
             obs.reset_integrals();
         }
     }

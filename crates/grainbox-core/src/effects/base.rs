@@ -83,10 +83,38 @@ impl Base {
         }
     }
 
-    /// The piston, when the base is one.
-    pub fn piston(&self) -> Option<&Piston> {
+    /// Height, velocity and acceleration of the surface at local time `t` (mm, mm/s,
+    /// mm/s²), from one sine and one cosine.
+    #[inline]
+    pub fn motion(&self, t: f64) -> (f64, f64, f64) {
         match self {
-            Self::Piston(piston) => Some(piston),
+            Self::Piston(piston) => piston.motion(t),
+            _ => (0.0, 0.0, 0.0),
+        }
+    }
+
+    /// Bound on the magnitude of the surface's acceleration, mm/s² (0 for a fixed floor).
+    #[inline]
+    pub fn max_acceleration(&self) -> f64 {
+        match self {
+            Self::Piston(piston) => piston.max_acceleration(),
+            _ => 0.0,
+        }
+    }
+
+    /// The exact integrals over `span` = (t0, t1) (local s) of the kinetic energy and of
+    /// the heights of `riding` disks at rest on the surface, `frame_height` mm above it
+    /// in all: (∫ Σ|v|²/2 dt mm²/s, ∫ Σ y dt mm·s); `None` for a surface that does not
+    /// move (the sums are constant).
+    #[inline]
+    pub fn riding_integrals(
+        &self,
+        riding: f64,
+        frame_height: f64,
+        span: (f64, f64),
+    ) -> Option<(f64, f64)> {
+        match self {
+            Self::Piston(piston) => piston.riding_integrals(riding, frame_height, span.0, span.1),
             _ => None,
         }
     }
@@ -137,7 +165,7 @@ impl Base {
     }
 
     /// Highest the surface ever is, mm.
-    fn highest(&self) -> f64 {
+    pub fn highest(&self) -> f64 {
         match self {
             Self::Piston(piston) => piston.amp,
             _ => 0.0,
@@ -145,7 +173,7 @@ impl Base {
     }
 
     /// Lowest the surface ever is, mm.
-    fn lowest(&self) -> f64 {
+    pub fn lowest(&self) -> f64 {
         match self {
             Self::Piston(piston) => -piston.amp,
             _ => 0.0,

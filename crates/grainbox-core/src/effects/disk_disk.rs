@@ -13,8 +13,8 @@
 //! falls short by round-off it is doubled until it does not; the energy this adds is of
 //! the order of the velocities' last bits.
 
+use super::base::Base;
 use super::guard::CollapseGuard;
-use super::piston::Piston;
 use super::restitution::Restitution;
 use crate::disk::Disk;
 use crate::dynamics::{Found, Gap, closes, first_root_bounded};
@@ -88,7 +88,7 @@ impl DiskDisk {
 /// falls under g. The gap h = |r| − σ has h″ ≥ −|r″| ≥ −(g + Aω²) (the curvature of a
 /// distance is never negative), so the search is [`first_root_bounded`], and only where
 /// both |rx| and |ry| can be within reach: analytic windows
-/// ([`crate::dynamics::band_intervals`], or their drag counterparts).
+/// ([`Flight::band_intervals_x`], [`Flight::band_intervals_y`]).
 #[derive(Clone, Copy, Debug)]
 pub struct RestingPair<'a> {
     /// x of the flying disk minus x of the resting one, mm.
@@ -99,8 +99,9 @@ pub struct RestingPair<'a> {
     pub v: (f64, f64),
     /// How the flying disk flies (gravity, drag).
     pub flight: Flight,
-    /// The piston the resting disk rides on (`None`: a fixed floor).
-    pub piston: Option<&'a Piston>,
+    /// The moving base the resting disk rides on ([`super::Effects::moving_base`]; `None`:
+    /// a fixed floor).
+    pub base: Option<&'a Base>,
     /// Local time of the state, s.
     pub now: f64,
 }
@@ -110,13 +111,8 @@ impl RestingPair<'_> {
     #[inline]
     pub fn gap(&self, s: f64) -> Gap {
         let (vx, vy) = self.v;
-        let (hp, vp, ap) = match self.piston {
-            Some(p) => {
-                let phase = p.omega * (self.now + s) + p.phase0;
-                let (sin, cos) = (libm::sin(phase), libm::cos(phase));
-                let w = p.omega;
-                (p.amp * sin, p.amp * w * cos, -p.amp * w * w * sin)
-            }
+        let (hp, vp, ap) = match self.base {
+            Some(b) => b.motion(self.now + s),
             None => (0.0, 0.0, 0.0),
         };
         let g = self.flight.g;
@@ -142,7 +138,7 @@ impl RestingPair<'_> {
     /// disk's acceleration bound, |γv + g ŷ|, in place of g).
     fn curvature(&self) -> f64 {
         self.flight.acceleration_bound(self.v.0, self.v.1)
-            + self.piston.map_or(0.0, |p| p.max_acceleration())
+            + self.base.map_or(0.0, |b| b.max_acceleration())
     }
 
     /// Whether the pair touches and closes now (the search's own test at s = 0).
@@ -152,7 +148,7 @@ impl RestingPair<'_> {
 
     /// The first contact within `cap` s, or a time to look again.
     pub fn search(&self, cap: f64) -> Found {
-        let amp = self.piston.map_or(0.0, |p| p.amp);
+        let (low, high) = self.base.map_or((0.0, 0.0), |b| (b.lowest(), b.highest()));
         let reach = 1.0 + 1e-9;
         let [x, _] = self
             .flight
@@ -160,7 +156,7 @@ impl RestingPair<'_> {
         let Some((x0, x1)) = x else {
             return Found::Clear;
         };
-        let (lo, hi) = (-reach - amp, reach + amp);
+        let (lo, hi) = (low - reach, reach + high);
         let curvature = self.curvature();
         let mut budget = RESTING_PAIR_STEPS;
         for (start, end) in self
@@ -191,8 +187,8 @@ impl RestingPair<'_> {
     /// normal velocity relative to the resting one (< 0: approaching).
     pub fn normal(&self) -> ((f64, f64), f64) {
         let (hp, vp) = self
-            .piston
-            .map_or((0.0, 0.0), |p| (p.height(self.now), p.velocity(self.now)));
+            .base
+            .map_or((0.0, 0.0), |b| (b.height(self.now), b.velocity(self.now)));
         let ry = self.ry - hp;
         let inv = 1.0 / (self.rx * self.rx + ry * ry).sqrt();
         let n = (self.rx * inv, ry * inv);

@@ -7,7 +7,7 @@
 //! h″ ≥ −(g + Aω²) (under drag −(|g + γ·v_y| + Aω²), v_y the disk's velocity now), so conservative advancement ([`first_root_bounded`]) never skips its
 //! first root. It only runs where a contact is possible at all: while the disk's bottom
 //! is inside the piston's band [−A, A], whose entry and exit times are analytic
-//! ([`crate::dynamics::band_intervals`]); the flight above the band costs nothing. It stops at the disk's
+//! ([`crate::flight::Flight::band_intervals_y`]); the flight above the band costs nothing. It stops at the disk's
 //! current best event time (`cap`: anything later is looked for again after that event)
 //! and after [`PISTON_STEPS`] steps, in which case it returns the time it reached as a
 //! time to look again: the bounce then finds the disk not touching and does nothing
@@ -55,6 +55,46 @@ impl Piston {
     #[inline]
     pub fn acceleration(&self, t: f64) -> f64 {
         -self.omega * self.omega * self.height(t)
+    }
+
+    /// Height, velocity and acceleration of the piston at local time `t` (mm, mm/s,
+    /// mm/s²), from one sine and one cosine.
+    #[inline]
+    pub fn motion(&self, t: f64) -> (f64, f64, f64) {
+        let phase = self.omega * t + self.phase0;
+        let (sin, cos) = (libm::sin(phase), libm::cos(phase));
+        let w = self.omega;
+        (self.amp * sin, self.amp * w * cos, -self.amp * w * w * sin)
+    }
+
+    /// The exact integrals from local time `t0` to `t1` (s) of the kinetic energy and of
+    /// the heights of `riding` disks at rest on the piston, `frame_height` mm above its
+    /// surface in all: (∫ ½ R (Aω cos θ)² dt mm²/s, ∫ (H + R A sin θ) dt mm·s) over
+    /// θ = ω t + φ₀; `None` for a piston that does not move.
+    #[inline]
+    pub fn riding_integrals(
+        &self,
+        riding: f64,
+        frame_height: f64,
+        t0: f64,
+        t1: f64,
+    ) -> Option<(f64, f64)> {
+        if self.omega > 0.0 {
+            let dt = t1 - t0;
+            let w = self.omega;
+            let (th0, th1) = (w * t0 + self.phase0, w * t1 + self.phase0);
+            let aw = self.amp * w;
+            let kinetic = 0.5
+                * riding
+                * aw
+                * aw
+                * (0.5 * dt + (libm::sin(2.0 * th1) - libm::sin(2.0 * th0)) / (4.0 * w));
+            let height =
+                frame_height * dt + riding * self.amp * (libm::cos(th0) - libm::cos(th1)) / w;
+            Some((kinetic, height))
+        } else {
+            None
+        }
     }
 
     /// Bound on the piston's acceleration, mm/s².
