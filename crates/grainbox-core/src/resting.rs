@@ -252,7 +252,7 @@ impl Simulation {
         let push = self
             .effects
             .base()
-            .map_or(g, |b| b.push(g, self.now))
+            .map_or(g, |b| b.push(g, self.effects.flight().gamma, self.now))
             .max(0.0);
         (2.0 * push * (1.0 - 0.75f64.sqrt()) * SIGMA).sqrt()
     }
@@ -513,7 +513,7 @@ impl Simulation {
 
     /// The same for a disk `d` centred where it is now, leaving out disk `skip`.
     fn supports_at(&self, d: &crate::disk::Disk, skip: Option<usize>, touch: f64) -> Supports {
-        let (g, now) = (self.effects.gravity, self.now);
+        let now = self.now;
         let moving = self.effects.moving_base().is_some();
         let (hp, vp) = self.base_motion();
         let mut out = Supports {
@@ -523,7 +523,7 @@ impl Simulation {
             forbids: false,
         };
         for local in self.effects.locals.iter() {
-            match local.rest_contact(d.x, d.y, g, now, touch, moving) {
+            match local.rest_contact(d.x, d.y, self.effects.flight(), now, touch, moving) {
                 RestContact::Holds(normal) if out.n < MAX_SUPPORTS => {
                     let v = if local.kind() == LocalKind::Base {
                         (0.0, vp)
@@ -921,7 +921,12 @@ impl Simulation {
             bit *= 2.0;
         }
         let (_, vp) = self.base_motion();
-        let push = self.effects.base().map_or(g, |b| b.push(g, self.now)) * n.1;
+        let gamma = self.effects.flight().gamma;
+        let push = self
+            .effects
+            .base()
+            .map_or(g, |b| b.push(g, gamma, self.now))
+            * n.1;
         let rest = self.effects.guard.rest_speed(g);
         let landing = if slow(v, vp, rest) && df.last == self.now && self.effects.guard.dissipative
         {

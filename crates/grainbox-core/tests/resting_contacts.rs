@@ -385,3 +385,58 @@ fn rest_off_rests_nothing_and_leaves_experiment_unchanged() {
     }
     assert_eq!(most, 0, "a disk came to rest with rest = off");
 }
+
+/// Under exact friction a disk riding the piston feels the drag −γ·v_p too, so the piston
+/// leaves it behind where g + a_p + γ·v_p falls to zero, not where a_p = −g. A plastic
+/// disk (α_b = 0) on a Γ = 2, 10 Hz piston with γ = 30 /s comes to rest every period and
+/// is released; at each release the push, from the piston's height and velocity seen in
+/// 10 µs steps, is within 1 % of g of zero. (Before, released where a_p = −g, γ·v_p ≈
+/// 0.83 g still pressed it on: release and landing alternated at one instant until the
+/// stall watch stopped the run at t = 0.11 s.)
+#[test]
+fn the_piston_releases_a_disk_where_gravity_and_drag_no_longer_press_it() {
+    let g = 9810.0;
+    let omega = 2.0 * std::f64::consts::PI * 10.0;
+    let gamma = 30.0;
+    let p = SimParams {
+        n: 1,
+        lx: 20.0,
+        ly: 60.0,
+        gravity: Gravity::Fixed(g),
+        base: BaseModel::Piston,
+        freq: 10.0,
+        amp: 2.0 * g / (omega * omega),
+        alpha_b: 0.0,
+        alpha_w: 0.5,
+        friction: gamma,
+        init_t: Some(10.0),
+        ..SimParams::default()
+    };
+    let mut sim = Simulation::new(p, 3).expect("valid");
+    let dt = 1e-5;
+    let (mut was_resting, mut h_before) = (false, sim.base_height());
+    let mut releases = Vec::new();
+    while sim.time() < 2.0 {
+        let end = sim.run(sim.time() + dt, 1_000_000, &mut NoSampler);
+        assert_eq!(end, RunEnd::Time, "t = {}: {:?}", sim.time(), sim.stall());
+        let h = sim.base_height();
+        let resting = sim.resting() > 0;
+        if was_resting && !resting {
+            let vp = (h - h_before) / dt;
+            let push = g - omega * omega * h + gamma * vp;
+            releases.push((sim.time(), push));
+        }
+        (was_resting, h_before) = (resting, h);
+    }
+    assert!(
+        releases.len() >= 10,
+        "released only {} times: {releases:?}",
+        releases.len()
+    );
+    for &(t, push) in &releases {
+        assert!(
+            push.abs() < 0.01 * g,
+            "released at t = {t} s with a push of {push} mm/s²"
+        );
+    }
+}

@@ -139,27 +139,46 @@ impl Base {
     }
 
     /// Local time at or after `now` (s) at which the surface next leaves the disks at
-    /// rest on it behind under gravity `g` (mm/s²), s: when it decelerates faster than g
-    /// by [`HOLD_PUSH`]·g, so that the disks it leaves, moving with it, draw away from it
-    /// at once (at exactly g the two accelerations agree to their round-off, and the
-    /// contact search could see the disk pressed on still). Never for a fixed floor.
-    pub fn next_release(&self, g: f64, now: f64) -> f64 {
+    /// rest on it behind under gravity `g` (mm/s²) and the drag rate `gamma` (1/s: the
+    /// exact friction's, 0 without it), s: when it decelerates faster than g
+    /// by [`HOLD_PUSH`]·g (with the drag on a disk riding it, under exact friction), so
+    /// that the disks it leaves, moving with it, draw away from it at once (at exactly g
+    /// the two accelerations agree to their round-off, and the contact search could see
+    /// the disk pressed on still). Never for a fixed floor.
+    pub fn next_release(&self, g: f64, gamma: f64, now: f64) -> f64 {
         match self {
-            Self::Piston(piston) => {
+            Self::Piston(piston) if gamma == 0.0 => {
                 let h = piston.release_height(g) * (1.0 + HOLD_PUSH);
                 piston.next_pass(h, true, now)
+            }
+            Self::Piston(piston) => {
+                // Under drag the push g + a_p + γ·v_p = g − A·ω·√(ω² + γ²)·sin(θ − δ),
+                // δ = atan(γ/ω), falls to −HOLD_PUSH·g at θ = δ + asin(·): past the top
+                // of the stroke when δ is large (the piston then passes that height
+                // falling).
+                let (a, w) = (piston.amp, piston.omega);
+                let reach = a * w * libm::sqrt(w * w + gamma * gamma);
+                let need = g * (1.0 + HOLD_PUSH);
+                if need >= reach || reach.is_nan() {
+                    return NEVER;
+                }
+                let theta = libm::atan2(gamma, w) + libm::asin(need / reach);
+                piston.next_pass(a * libm::sin(theta), libm::cos(theta) > 0.0, now)
             }
             _ => NEVER,
         }
     }
 
-    /// How hard gravity `g` presses a disk onto the surface at local time `t`, mm/s²:
-    /// g plus the surface's upward acceleration (a piston decelerating faster than g
-    /// leaves a disk behind: ≤ 0).
+    /// How hard gravity `g` presses a disk riding the surface onto it at local time `t`,
+    /// mm/s²: g plus the surface's upward acceleration, plus `gamma`·v_p under exact
+    /// friction (`gamma` the drag rate, 1/s)
+    /// (a piston decelerating faster than that leaves a disk behind: ≤ 0).
     #[inline]
-    pub fn push(&self, g: f64, t: f64) -> f64 {
+    pub fn push(&self, g: f64, gamma: f64, t: f64) -> f64 {
         match self {
-            Self::Piston(piston) => g + piston.acceleration(t),
+            Self::Piston(piston) if gamma == 0.0 => g + piston.acceleration(t),
+            // A disk riding it moves with it: the drag −γ·v_p acts on it too.
+            Self::Piston(piston) => g + piston.acceleration(t) + gamma * piston.velocity(t),
             _ => g,
         }
     }
@@ -275,7 +294,7 @@ impl LocalEffect for Base {
         &self,
         _x: f64,
         y: f64,
-        g: f64,
+        flight: Flight,
         now: f64,
         touch: f64,
         _moving: bool,
@@ -283,7 +302,7 @@ impl LocalEffect for Base {
         if matches!(self, Self::Thermal { .. }) || y - RADIUS - self.height(now) > touch {
             return RestContact::None;
         }
-        if self.push(g, now) > HOLD_PUSH * g {
+        if self.push(flight.g, flight.gamma, now) > HOLD_PUSH * flight.g {
             RestContact::Holds((0.0, 1.0))
         } else {
             RestContact::Forbids

@@ -138,14 +138,14 @@ pub trait LocalEffect {
     fn bounce(&self, touch: Touch<'_>) -> Option<Bounce>;
 
     /// Whether a disk centred at (x, y) that touches this local (a gap of at most `touch`
-    /// mm) at local time `now` can rest on it under gravity `g`. `moving` is whether disks
+    /// mm) at local time `now` can rest on it under the flight `flight` (gravity and drag). `moving` is whether disks
     /// at rest move with the base (a piston): a local fixed in space that they would slide
     /// along or into forbids rest.
     fn rest_contact(
         &self,
         _x: f64,
         _y: f64,
-        _g: f64,
+        _flight: Flight,
         _now: f64,
         _touch: f64,
         _moving: bool,
@@ -239,13 +239,13 @@ macro_rules! register_locals {
                 &self,
                 x: f64,
                 y: f64,
-                g: f64,
+                flight: Flight,
                 now: f64,
                 touch: f64,
                 moving: bool,
             ) -> RestContact {
                 match self {
-                    $(Self::$kind(l) => LocalEffect::rest_contact(l, x, y, g, now, touch, moving),)+
+                    $(Self::$kind(l) => LocalEffect::rest_contact(l, x, y, flight, now, touch, moving),)+
                 }
             }
 

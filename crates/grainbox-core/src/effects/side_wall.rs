@@ -56,7 +56,7 @@ impl LocalEffect for SideWall {
         &self,
         x: f64,
         y: f64,
-        _g: f64,
+        _flight: Flight,
         _now: f64,
         touch: f64,
         moving: bool,

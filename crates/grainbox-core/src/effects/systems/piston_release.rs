@@ -21,9 +21,9 @@ impl PistonRelease {
     /// base of `effects` next leaves it behind ([`crate::effects::Base::next_release`]).
     /// Never without a base that moves.
     pub fn first_at_rest(&mut self, effects: &Effects, now: f64) {
-        self.next = effects
-            .base()
-            .map_or(NEVER, |b| b.next_release(effects.gravity, now));
+        self.next = effects.base().map_or(NEVER, |b| {
+            b.next_release(effects.gravity, effects.flight().gamma, now)
+        });
     }
 
     /// No disk is at rest any more: nothing to release.
