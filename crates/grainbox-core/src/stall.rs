@@ -37,8 +37,8 @@ pub fn stall_limit(n: usize) -> u64 {
 pub struct Stall {
     /// Global simulated time at which the clock stood still (or crept), s.
     pub time: f64,
-    /// Events run at that instant before the run was stopped (a creeping clock: over the
-    /// span [`Stall::span`]).
+    /// Events of the window that tripped the watch ([`stall_limit`]): at one instant, or
+    /// (a creeping clock) over the span [`Stall::span`].
     pub events: u64,
     /// Whether the clock crept rather than stood still: [`Stall::events`] events spanned
     /// only [`Stall::span`] < [`CREEP_SPAN`].
@@ -91,64 +91,69 @@ impl std::fmt::Display for Stall {
     }
 }
 
-/// The running count of events at one instant and over the last window, kept by
-/// [`crate::Simulation`] across its runs.
+/// The count of events in the current window, kept by [`crate::Simulation`] across its
+/// runs. A window is [`stall_limit`] events; at its end the clock must have moved by at
+/// least [`CREEP_SPAN`] since its start (not at all: the clock stood still). On the event
+/// loop's hot path it costs one increment and one comparison per event (and one for
+/// [`StallWatch::naming`]); the last [`STALL_TRAIL`] events of each window are named.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct StallWatch {
-    /// The local time the clock stood at.
-    at: f64,
-    /// Events since it last moved.
-    count: u64,
     /// The local time the current window of events began at.
     window_start: f64,
     /// Events in the current window.
     window: u64,
+    /// Events per window.
     limit: u64,
+    /// The window's events from which on they are named (`limit` − [`STALL_TRAIL`]).
+    named_from: u64,
     last: [Option<(Option<u32>, &'static str)>; STALL_TRAIL],
 }
 
 impl StallWatch {
     /// A watch over a run of `n` disks starting at local time `now`.
     pub fn new(now: f64, n: usize) -> Self {
+        let limit = stall_limit(n);
         Self {
-            at: now,
-            count: 0,
             window_start: now,
             window: 0,
-            limit: stall_limit(n),
+            limit,
+            named_from: limit - STALL_TRAIL as u64,
             last: [None; STALL_TRAIL],
         }
     }
 
-    /// Whether the next event should be named (a count is near the limit).
+    /// Whether the next event should be named (it is among the window's last).
     #[inline(always)]
     pub fn naming(&self) -> bool {
-        self.count.max(self.window) + STALL_TRAIL as u64 >= self.limit
+        self.window >= self.named_from
     }
 
     /// One event (of `disk`, of kind `kind`: only read when [`StallWatch::naming`]) has
     /// run, after which the clock reads `now`; whether the run must stop.
     #[inline(always)]
     pub fn after(&mut self, now: f64, disk: Option<u32>, kind: &'static str) -> bool {
-        if self.naming() {
-            self.last.rotate_left(1);
-            self.last[STALL_TRAIL - 1] = Some((disk, kind));
-        }
         self.window += 1;
-        if self.window >= self.limit {
-            if now - self.window_start < CREEP_SPAN {
-                return true;
-            }
-            self.window = 0;
-            self.window_start = now;
-        }
-        if now != self.at {
-            self.at = now;
-            self.count = 0;
+        if self.window <= self.named_from {
             return false;
         }
-        self.count += 1;
-        self.count > self.limit
+        self.window_end(now, disk, kind)
+    }
+
+    /// [`StallWatch::after`] for one of the window's last events: names it, and at the
+    /// window's end checks how far the clock moved.
+    #[cold]
+    fn window_end(&mut self, now: f64, disk: Option<u32>, kind: &'static str) -> bool {
+        self.last.rotate_left(1);
+        self.last[STALL_TRAIL - 1] = Some((disk, kind));
+        if self.window < self.limit {
+            return false;
+        }
+        if now - self.window_start < CREEP_SPAN {
+            return true;
+        }
+        self.window = 0;
+        self.window_start = now;
+        false
     }
 
     /// The disks the last events named.
@@ -161,8 +166,6 @@ impl StallWatch {
 
     /// The clock's origin moved to `now` (a rebase): it moved.
     pub fn restart(&mut self, now: f64) {
-        self.at = now;
-        self.count = 0;
         self.window_start = now;
         self.window = 0;
     }
@@ -170,17 +173,13 @@ impl StallWatch {
     /// The record of the stop at global time `time`, the clock reading local time `now`;
     /// `unguarded`: see [`Stall::unguarded`].
     pub fn stall(&self, time: f64, now: f64, unguarded: bool) -> Stall {
-        // Most of the window's events at one instant: the clock stood still.
-        let creeping = 2 * self.count < self.window;
+        // The whole window at one instant: the clock stood still.
+        let span = now - self.window_start;
         Stall {
             time,
-            events: if creeping { self.window } else { self.count },
-            creeping,
-            span: if creeping {
-                now - self.window_start
-            } else {
-                0.0
-            },
+            events: self.window,
+            creeping: span > 0.0,
+            span,
             last: self.last,
             unguarded,
         }

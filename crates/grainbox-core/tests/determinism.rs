@@ -1,7 +1,7 @@
 //! Same seed and same sequence of changes: bit-identical trajectories, natively and on
 //! wasm32 (this file also runs under `wasm-bindgen-test` in node; see scripts/test).
 
-use grainbox_core::{BaseModel, Gravity, ParamKey, SimParams, Simulation, TopModel};
+use grainbox_core::{BaseModel, Gravity, ParamKey, RunEnd, SimParams, Simulation, TopModel};
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -69,25 +69,30 @@ fn scripted_run_2(seed: u64) -> u64 {
         ..SimParams::default()
     };
     let mut sim = Simulation::new(p, seed).expect("valid");
-    sim.run_events(80_000);
+    // Each phase must run to its end: a change rebuilds the state and would hide a stall.
+    let run = |sim: &mut Simulation, events: u64, phase: &str| {
+        let end = sim.run_events(events);
+        assert_eq!(end, RunEnd::Events, "{phase}: {:?}", sim.stall());
+    };
+    run(&mut sim, 80_000, "the pile");
+    assert!(sim.resting() > 0, "the pile has no disk at rest");
     sim.set(ParamKey::Tilt, 0.12).expect("valid");
     sim.set(ParamKey::Rest, false).expect("valid");
-    sim.run_events(40_000);
+    run(&mut sim, 40_000, "rest off");
     sim.set(ParamKey::Rest, true).expect("valid");
     sim.set(ParamKey::Base, BaseModel::Piston).expect("valid");
     sim.set(ParamKey::Amp, 0.5).expect("valid");
     sim.set(ParamKey::Freq, 20.0).expect("valid");
-    sim.run_events(40_000);
-    assert!(sim.stall().is_none(), "{:?}", sim.stall());
+    run(&mut sim, 40_000, "the piston");
     sim.state_hash() ^ sim.time().to_bits().rotate_left(17) ^ sim.resting() as u64
 }
 
-/// The golden hash of `scripted_run_2(7)` (see [`GOLDEN`]).
-const GOLDEN_2: u64 = 0x8fa4_93ef_3cc5_9871;
+/// The golden hash of `scripted_run_2(1)` (see [`GOLDEN`]).
+const GOLDEN_2: u64 = 0x8c0a_73bf_4998_9cc8;
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn second_golden_hash_matches_on_every_platform() {
-    let hash = scripted_run_2(7);
+    let hash = scripted_run_2(1);
     assert_eq!(hash, GOLDEN_2, "got {hash:#x}");
 }
