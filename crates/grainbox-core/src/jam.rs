@@ -80,30 +80,27 @@ impl Simulation {
         if members.is_empty() {
             return false;
         }
-        // The contacts: pairs of members (a, b, normal from a to b) and supports.
+        // The contacts: pairs of members (their places in `members`, the normal from the
+        // first to the second), and each member's supports.
         let mut pairs = Vec::new();
-        for (ia, &a) in members.iter().enumerate() {
-            for &b in &members[ia + 1..] {
+        for (ka, &a) in members.iter().enumerate() {
+            for (kb, &b) in members.iter().enumerate().skip(ka + 1) {
                 let (da, db) = (self.disks[a], self.disks[b]);
                 let (dx, dy) = (db.x - da.x, db.y - da.y);
                 let dist = (dx * dx + dy * dy).sqrt();
                 if dist - SIGMA <= JAM_TOUCH && dist > 0.0 {
-                    pairs.push((a, b, (dx / dist, dy / dist)));
+                    pairs.push((ka, kb, (dx / dist, dy / dist)));
                 }
             }
         }
         let supports: Vec<_> = members
             .iter()
-            .map(|&i| {
-                let s = self.supports(i, JAM_TOUCH);
-                (i, s.rows, s.n)
-            })
+            .map(|&i| self.supports(i, JAM_TOUCH))
             .collect();
         let mut v: Vec<(f64, f64)> = members
             .iter()
             .map(|&i| (self.disks[i].vx, self.disks[i].vy))
             .collect();
-        let at = |i: usize| members.iter().position(|&m| m == i).unwrap_or(0);
         let scale = v
             .iter()
             .fold(0.0f64, |m, w| m.max(w.0.abs()).max(w.1.abs()))
@@ -111,8 +108,7 @@ impl Simulation {
         let tolerance = 1e-13 * scale;
         for _ in 0..MAX_SWEEPS {
             let mut worst = 0.0f64;
-            for &(a, b, (nx, ny)) in &pairs {
-                let (ka, kb) = (at(a), at(b));
+            for &(ka, kb, (nx, ny)) in &pairs {
                 let rel = (v[kb].0 - v[ka].0) * nx + (v[kb].1 - v[ka].1) * ny;
                 if rel < 0.0 {
                     worst = worst.max(-rel);
@@ -121,8 +117,8 @@ impl Simulation {
                     v[kb] = (v[kb].0 - h * nx, v[kb].1 - h * ny);
                 }
             }
-            for (k, (_, rows, m)) in supports.iter().enumerate() {
-                for &((nx, ny), (sx, sy)) in &rows[..*m] {
+            for (k, s) in supports.iter().enumerate() {
+                for &((nx, ny), (sx, sy)) in &s.rows[..s.n] {
                     let rel = (v[k].0 - sx) * nx + (v[k].1 - sy) * ny;
                     if rel < 0.0 {
                         worst = worst.max(-rel);

@@ -248,13 +248,17 @@ impl Simulation {
     /// its neighbours form: √(2·g′·(1 − √3/2)·σ), the rise over the top of a neighbour,
     /// with g′ the push in the base's frame (gravity less the piston's acceleration).
     pub(super) fn trap_speed(&self) -> f64 {
-        let g = self.effects.gravity;
-        let push = self
-            .effects
-            .base()
-            .map_or(g, |b| b.push(g, self.effects.flight().gamma, self.now))
-            .max(0.0);
+        let push = self.base_push().max(0.0);
         (2.0 * push * (1.0 - 0.75f64.sqrt()) * SIGMA).sqrt()
+    }
+
+    /// How hard gravity (and the drag, under exact friction) presses a disk riding the
+    /// base onto it now, mm/s² ([`crate::effects::Base::push`]; g without a base).
+    fn base_push(&self) -> f64 {
+        let flight = self.effects.flight();
+        self.effects
+            .base()
+            .map_or(flight.g, |b| b.push(flight.g, flight.gamma, self.now))
     }
 
     /// Height and velocity of the base surface now.
@@ -921,12 +925,7 @@ impl Simulation {
             bit *= 2.0;
         }
         let (_, vp) = self.base_motion();
-        let gamma = self.effects.flight().gamma;
-        let push = self
-            .effects
-            .base()
-            .map_or(g, |b| b.push(g, gamma, self.now))
-            * n.1;
+        let push = self.base_push() * n.1;
         let rest = self.effects.guard.rest_speed(g);
         let landing = if slow(v, vp, rest) && df.last == self.now && self.effects.guard.dissipative
         {

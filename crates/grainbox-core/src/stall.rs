@@ -1,5 +1,5 @@
-//! The stall detector: a run whose clock does not move for more than [`stall_limit`]
-//! events in a row, or creeps (moves less than [`CREEP_SPAN`] over that many events), is
+//! The stall detector: a run whose clock does not move over a window of [`stall_limit`]
+//! events, or creeps (moves less than [`CREEP_SPAN`] over that many events), is
 //! stopped ([`crate::RunEnd::Stalled`]) with a [`Stall`] that names the last events (their
 //! disks and kinds); [`crate::Simulation::validate`] reports it, and further runs return at
 //! once until a parameter change rebuilds the state. Disks move only with the clock, so a
