@@ -73,6 +73,8 @@ pub(super) struct Supports {
     pub(super) rows: [SupportRow; MAX_SUPPORTS],
     /// Which disk at rest each is, [`NONE`] for a fixed local (a wall, the base).
     from: [u32; MAX_SUPPORTS],
+    /// Whether each moves with the base (the base itself, a disk at rest on it).
+    pub(super) rides: [bool; MAX_SUPPORTS],
     /// How many there are.
     pub(super) n: usize,
     /// Whether one forbids rest.
@@ -523,18 +525,17 @@ impl Simulation {
         let mut out = Supports {
             rows: [((0.0, 0.0), (0.0, 0.0)); MAX_SUPPORTS],
             from: [NONE; MAX_SUPPORTS],
+            rides: [false; MAX_SUPPORTS],
             n: 0,
             forbids: false,
         };
         for local in self.effects.locals.iter() {
             match local.rest_contact(d.x, d.y, self.effects.flight(), now, touch, moving) {
                 RestContact::Holds(normal) if out.n < MAX_SUPPORTS => {
-                    let v = if local.kind() == LocalKind::Base {
-                        (0.0, vp)
-                    } else {
-                        (0.0, 0.0)
-                    };
+                    let base = local.kind() == LocalKind::Base;
+                    let v = if base { (0.0, vp) } else { (0.0, 0.0) };
                     out.rows[out.n] = (normal, v);
+                    out.rides[out.n] = base;
                     out.n += 1;
                 }
                 RestContact::Forbids => out.forbids = true,
@@ -555,6 +556,7 @@ impl Simulation {
                     if Some(j as usize) != skip && dist - SIGMA <= touch && out.n < MAX_SUPPORTS {
                         out.rows[out.n] = ((dx / dist, dy / dist), (0.0, vp));
                         out.from[out.n] = j;
+                        out.rides[out.n] = true;
                         out.n += 1;
                     }
                     j = o.next;

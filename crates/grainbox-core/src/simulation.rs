@@ -431,15 +431,7 @@ impl Simulation {
                     (Some(i as u32), kind)
                 }
             };
-            if watch.after(self.now, disk, kind) {
-                if self.try_jam(watch) {
-                    continue;
-                }
-                let guard = &self.effects.guard;
-                let unguarded = !guard.is_active() && guard.dissipative;
-                let stall = watch.stall(self.time(), self.now, unguarded);
-                log::error!("{stall}");
-                self.stall = Some(stall);
+            if watch.after(self.now, disk, kind) && self.tripped(watch) {
                 return RunEnd::Stalled;
             }
             if self.now > REBASE_AFTER {
@@ -452,10 +444,26 @@ impl Simulation {
         }
     }
 
+    /// The stall watch in `watch` tripped: the jam it names is answered
+    /// ([`Simulation::try_jam`]), or the run has stalled (recorded in
+    /// [`Simulation::stall`]); whether it stalled.
+    #[cold]
+    #[inline(never)]
+    fn tripped(&mut self, watch: &mut StallWatch) -> bool {
+        if self.try_jam(watch) {
+            return false;
+        }
+        let guard = &self.effects.guard;
+        let unguarded = !guard.is_active() && guard.dissipative;
+        let stall = watch.stall(self.time(), self.now, unguarded);
+        log::error!("{stall}");
+        self.stall = Some(stall);
+        true
+    }
+
     /// The stall watch in `watch` tripped: resolves the jam of the disks it names
     /// ([`Simulation::resolve_jam`]) unless [`crate::jam::JAM_STREAK`] jams were resolved
     /// in a row already; whether the run goes on.
-    #[cold]
     fn try_jam(&mut self, watch: &mut StallWatch) -> bool {
         let t = self.time();
         if t - self.jams.1 > crate::jam::JAM_CLEAR {

@@ -227,14 +227,15 @@ fn pile_on_piston(n: usize, lx: f64, freq: f64, gamma: f64) -> SimParams {
 }
 
 /// Disks settling on pistons from Γ = 1.05 to 10 and 1 to 20 Hz: one disk, and a pile
-/// of 120 (eight layers). Every run reaches t = 1 s or ends with a reported stall, never
-/// spins; the single disks all reach it (before, every Γ between ~1 and ~10 where disks
-/// settled on the piston stalled at the first release: 17 of these 46 runs within 0.45 s),
-/// and so do all but at most four of the piles: jams of three disks pressed sideways into
-/// a pile riding the piston remain (listed in docs/core.md).
+/// of 120 (eight layers) in a box exactly 15 σ wide, whose bottom rows fill it without
+/// slack. Every run reaches t = 1 s (before, every Γ between ~1 and ~10 where disks
+/// settled on the piston stalled at the first release: 17 of these 46 runs within
+/// 0.45 s; and with sequential impulses as the jam answer, rows squeezed between the
+/// pile and a wall, and two disks sliding into a slot a hair narrower than 2σ, stalled 4
+/// of the 14 piles).
 #[test]
 fn disks_on_pistons_pass_their_releases() {
-    let mut jams = Vec::new();
+    let mut stalls = Vec::new();
     for freq in [1.0, 2.0, 5.0, 10.0, 20.0] {
         for gamma in [1.05, 1.5, 2.0, 3.0, 5.0, 10.0] {
             if pile_on_piston(1, 40.0, freq, gamma).amp > 20.0 {
@@ -249,19 +250,22 @@ fn disks_on_pistons_pass_their_releases() {
                     RunEnd::Time => {
                         assert!(sim.validate().is_clean(), "{case}: {:?}", sim.validate());
                     }
-                    RunEnd::Stalled if n > 1 => jams.push(case),
-                    _ => panic!("{case}: {end:?} {:?}", sim.stall()),
+                    _ => stalls.push(format!("{case}: {end:?} {:?}", sim.stall())),
                 }
             }
         }
     }
-    assert!(jams.len() <= 4, "{} piles stalled: {jams:#?}", jams.len());
+    assert!(
+        stalls.is_empty(),
+        "{} runs stalled: {stalls:#?}",
+        stalls.len()
+    );
 }
 
 /// A jam (disks in flight wedged between the pile at rest and each other, exchanging
 /// round-off velocities: a creeping clock) in a 120-disk pile on a Γ = 1.5, 10 Hz piston
-/// gets the plastic answer of its contacts and the run goes on to t = 1 s (without the
-/// answer it stalls at t = 0.57 s).
+/// gets a Moreau–Jean step of its contacts (plastic, with a 0.1 ms look-ahead) and the run
+/// goes on to t = 1 s (without any answer it stalls at t = 0.57 s).
 #[test]
 fn a_jam_in_a_pile_on_a_piston_is_answered_plastically() {
     let p = pile_on_piston(120, 15.0, 10.0, 1.5);
