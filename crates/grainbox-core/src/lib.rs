@@ -33,8 +33,6 @@ pub mod cells;
 mod changes;
 pub mod counters;
 pub mod disk;
-pub mod drag;
-mod drag_frame;
 pub mod dynamics;
 pub mod effects;
 pub mod evals;

@@ -1,15 +1,14 @@
 //! Exact running sums of the whole gas: kinetic energy, vertical momentum and height,
 //! with their time integrals. Between events every disk in flight falls on a parabola, so
 //! its part of each sum is a polynomial in time (under exact friction, a combination of
-//! e^(−γt), τ and φ: [`crate::drag`]); a disk at rest on a fixed floor adds a
+//! e^(−γt), τ and φ: [`crate::flight::sums`]); a disk at rest on a fixed floor adds a
 //! constant, and one riding a moving base (the piston) what that base says
 //! ([`Base::riding_integrals`]). The integrals are therefore exact, and
 //! events add their jumps. O(1) per event, and only when a run asks for it
 //! ([`crate::Simulation::enable_observables`]).
 
-use crate::drag;
 use crate::effects::Base;
-use crate::flight::Flight;
+use crate::flight::{Flight, FlightSums};
 
 /// Running sums at local time `t`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -56,11 +55,10 @@ impl Observables {
     }
 
     /// Moves the sums from their time to `t` with the disks in flight flying by `flight`,
-    /// integrating on the way; `base` is the moving base
-    /// ([`crate::effects::Effects::moving_base`]), which the riding disks move with.
+    /// integrating on the way; `base` is the moving base ([`crate::effects::Effects::moving_base`]),
+    /// which the riding disks move with.
     #[inline]
     pub fn advance(&mut self, t: f64, flight: Flight, base: Option<&Base>) {
-        let g = flight.g;
         let dt = t - self.t;
         if dt == 0.0 {
             return;
@@ -75,38 +73,20 @@ impl Observables {
             _ => None,
         }
         .unwrap_or((kr0 * dt, sr0 * dt));
-        let (k, p, s, n) = (
-            self.kinetic - kr0,
-            self.momentum_y - pr0,
-            self.height - sr0,
-            self.falling,
+        let flown = flight.fly_sums(
+            FlightSums {
+                kinetic: self.kinetic - kr0,
+                momentum_y: self.momentum_y - pr0,
+                height: self.height - sr0,
+                n: self.falling,
+            },
+            dt,
         );
-        let (dt2, dt3) = (dt * dt, dt * dt * dt);
-        if flight.gamma != 0.0 {
-            // Under drag v(s) = v·e^(−γs) − g·τ(s)·ŷ, y(s) = y + v_y·τ − g·φ
-            // (`crate::drag`): each sum is a combination of e, τ, φ and their integrals.
-            let z = flight.gamma * dt;
-            let (e, e1, e2) = drag::factors(z);
-            let tau = dt * e1;
-            let phi = dt2 * e2;
-            // e1(2z) = (1 − e²)/(2z) = e1(z)·(1 + e)/2: no second exponential.
-            let e1_twice = 0.5 * e1 * (1.0 + e);
-            self.kinetic_integral += k * dt * e1_twice - g * p * dt2 * drag::e_tau_e(z)
-                + 0.5 * n * g * g * dt3 * drag::e_tau2(z)
-                + kr_int;
-            self.height_integral += s * dt + p * phi - n * g * dt3 * drag::e_phi(z) + sr_int;
-            self.kinetic = e * e * k - g * tau * e * p + 0.5 * n * g * g * tau * tau + kr1;
-            self.momentum_y = e * p - n * g * tau + pr1;
-            self.height = s + p * tau - n * g * phi + sr1;
-            self.span += dt;
-            self.t = t;
-            return;
-        }
-        self.kinetic_integral += k * dt - 0.5 * g * p * dt2 + n * g * g * dt3 / 6.0 + kr_int;
-        self.height_integral += s * dt + 0.5 * p * dt2 - n * g * dt3 / 6.0 + sr_int;
-        self.kinetic = k - g * p * dt + 0.5 * n * g * g * dt2 + kr1;
-        self.momentum_y = p - n * g * dt + pr1;
-        self.height = s + p * dt - 0.5 * n * g * dt2 + sr1;
+        self.kinetic_integral += flown.kinetic_integral + kr_int;
+        self.height_integral += flown.height_integral + sr_int;
+        self.kinetic = flown.kinetic + kr1;
+        self.momentum_y = flown.momentum_y + pr1;
+        self.height = flown.height + sr1;
         self.span += dt;
         self.t = t;
     }

@@ -1,19 +1,18 @@
 //! Predictions: every disk's earliest contact (a pair, a local) and, apart, when it leaves
-//! its cell. A disk in flight falls on a parabola (under exact friction, on its drag
-//! counterpart: [`crate::flight::Flight`]); a disk at rest on the base
-//! (`resting.rs`) stays put, or rides the piston, and is listed in its cell's list of
-//! disks at rest: pairs in flight meet at a root of a quadratic, pairs at rest never
-//! meet, and a pair of one of each is a [`RestingPair`]. A gas with no disk at rest
-//! pays one test per prediction for all this.
+//! its cell. A disk in flight flies by the scene's [`Flight`] (a parabola, or its drag
+//! counterpart: one path here whatever γ is, `crate::flight` branches); a disk at rest on
+//! the base (`resting.rs`) stays put, or rides a moving base (the piston), and is listed
+//! in its cell's list of disks at rest: pairs in flight meet at a root of a quadratic,
+//! pairs at rest never meet, and a pair of one of each is a [`RestingPair`]. A gas with no
+//! disk at rest pays one test per prediction for all this.
 
 use crate::cells::NONE;
 use crate::disk::{CellSide, Disk, EventKind, NextEvent};
-use crate::drag;
-use crate::drag_frame::DragFrame;
-use crate::dynamics::{self, Found, NEVER, pair_contact_time, plane_contact_time};
+use crate::dynamics::{Found, NEVER};
 use crate::effects::RestingPair;
 use crate::effects::Slot;
-use crate::flight::Flight;
+use crate::flight::parabola::pair_contact_time;
+use crate::flight::{Flight, NeighbourFlight, PairClock, PairScan};
 use crate::simulation::Simulation;
 
 impl Simulation {
@@ -21,87 +20,9 @@ impl Simulation {
     /// through which side.
     #[inline(always)]
     fn crossing(&self, d: &Disk, flight: Flight) -> (f64, CellSide) {
-        if flight.gamma != 0.0 {
-            return self.crossing_by(d, flight);
-        }
-        let g = flight.g;
         let (cx, cy) = self.grid.coords(d.cell as usize);
-        let (x_lo, x_hi) = self.grid.col_span(cx);
-        let (y_lo, y_hi) = self.grid.row_span(cy);
-        let mut best = NEVER;
-        let mut side = CellSide::Up;
-        if d.vx > 0.0 && x_hi < f64::INFINITY {
-            best = ((x_hi - d.x) / d.vx).max(0.0);
-            side = CellSide::Right;
-        } else if d.vx < 0.0 && x_lo > f64::NEG_INFINITY {
-            best = ((x_lo - d.x) / d.vx).max(0.0);
-            side = CellSide::Left;
-        }
-        if y_hi < f64::INFINITY {
-            let t = plane_contact_time(y_hi - d.y, -d.vy, g);
-            if t < best {
-                best = t;
-                side = CellSide::Up;
-            }
-        }
-        if y_lo > f64::NEG_INFINITY {
-            let t = plane_contact_time(d.y - y_lo, d.vy, -g);
-            if t < best {
-                best = t;
-                side = CellSide::Down;
-            }
-        }
-        (self.now + best, side)
-    }
-
-    /// [`Simulation::crossing`] under drag, in τ (where x is linear; one logarithm maps the
-    /// earliest edge back to time). The height rises to one apex, then falls; a horizontal
-    /// edge is searched for only if the parabolas that bound the height in τ
-    /// (y0 + v·τ − g·τ²/2 above it, y0 + v·τ − g·τ²/(2(1 − γτ)) below) say it can be
-    /// reached before the vertical one ([`drag::rise_tau`], [`drag::fall_tau`]).
-    fn crossing_by(&self, d: &Disk, flight: Flight) -> (f64, CellSide) {
-        let (cx, cy) = self.grid.coords(d.cell as usize);
-        let (x_lo, x_hi) = self.grid.col_span(cx);
-        let (y_lo, y_hi) = self.grid.row_span(cy);
-        let (g, gamma) = (flight.g, flight.gamma);
-        // τ never reaches 1/γ (the disk stops short of it).
-        let mut best = 1.0 / gamma;
-        let mut side = CellSide::Up;
-        if d.vx > 0.0 && x_hi < f64::INFINITY {
-            best = best.min((x_hi - d.x).max(0.0) / d.vx);
-            side = CellSide::Right;
-        } else if d.vx < 0.0 && x_lo > f64::NEG_INFINITY {
-            best = best.min((d.x - x_lo).max(0.0) / -d.vx);
-            side = CellSide::Left;
-        }
-        if y_hi < f64::INFINITY && d.vy > 0.0 {
-            // The highest point before `best`: the apex (v_y = 0 at τ = v_y/(γ·v_y + g)).
-            let top = (d.vy / (gamma * d.vy + g)).min(best);
-            if d.y + top * (d.vy - 0.5 * g * top) >= y_hi {
-                let t = drag::rise_tau(y_hi - d.y, d.vy, g, gamma, best);
-                if t < best {
-                    best = t;
-                    side = CellSide::Up;
-                }
-            }
-        }
-        if y_lo > f64::NEG_INFINITY {
-            // The lowest point before `best` is at one of its ends.
-            let u = gamma * best;
-            let low = if u < 1.0 {
-                d.y + best * (d.vy - 0.5 * g * best / (1.0 - u))
-            } else {
-                f64::NEG_INFINITY
-            };
-            if low <= y_lo {
-                let t = drag::fall_tau(d.y - y_lo, d.vy, g, gamma, best);
-                if t < best {
-                    best = t;
-                    side = CellSide::Down;
-                }
-            }
-        }
-        (self.now + drag::t_of_tau(gamma, best), side)
+        let (dt, side) = flight.cell_exit(d, self.grid.col_span(cx), self.grid.row_span(cy));
+        (self.now + dt, side)
     }
 
     /// When disk `d`, at rest on the base, leaves its cell: only a disk riding a moving
@@ -178,126 +99,23 @@ impl Simulation {
         e: &mut NextEvent,
         flight: Flight,
     ) {
-        if flight.gamma != 0.0 {
-            self.pairs_dragged(i, d, cols, rows, e, flight);
-            if self.n_resting > 0 {
-                self.resting_pairs(d, cols, rows, e);
-            }
-            return;
+        // One scan for every flight ([`scan_block`]); the parabolas' built in place
+        // ([`Flight::parabolas`] says why).
+        if let Some((neighbours, clock)) = flight.parabolas(self.now) {
+            scan_block(self, i, d, cols, rows, e, neighbours, clock);
+        } else {
+            let scan = BlockPairs {
+                sim: self,
+                i,
+                d,
+                cols,
+                rows,
+                e: &mut *e,
+            };
+            flight.scan_dragged(&self.decay_clock, self.now, self.disks.len(), scan);
         }
-        self.pairs_on_parabolas(i, d, cols, rows, e, flight.g);
         if self.n_resting > 0 {
             self.resting_pairs(d, cols, rows, e);
-        }
-    }
-
-    /// [`Simulation::pairs`] without drag: the neighbours fly on parabolas under gravity
-    /// `g` (mm/s²). The hottest loop of a frictionless scene, written out (no closure, no
-    /// test of the flight law per pair).
-    #[inline(always)]
-    fn pairs_on_parabolas(
-        &self,
-        i: usize,
-        d: &Disk,
-        cols: (usize, usize),
-        rows: (usize, usize),
-        e: &mut NextEvent,
-        g: f64,
-    ) {
-        let now = self.now;
-        let mut best = e.t - now;
-        for row in rows.0..=rows.1 {
-            for col in cols.0..=cols.1 {
-                let mut j = self.grid.head[row * self.grid.nx + col];
-                while j != NONE {
-                    let o = &self.disks[j as usize];
-                    if j as usize != i {
-                        let (ox, oy, ovx, ovy) = dynamics::fly(o.x, o.y, o.vx, o.vy, g, now - o.t);
-                        let t = pair_contact_time(ox - d.x, oy - d.y, ovx - d.vx, ovy - d.vy, 1.0);
-                        if t < best {
-                            best = t;
-                            e.t = now + t;
-                            e.kind = EventKind::Pair;
-                            e.partner = j;
-                            e.partner_count = o.count;
-                        }
-                    }
-                    j = o.next;
-                }
-            }
-        }
-    }
-
-    /// Calls `f(j, disk j)` for every disk in flight in columns `cols`, rows `rows`, other
-    /// than disk `i`.
-    #[inline(always)]
-    fn flying_in(
-        &self,
-        i: usize,
-        cols: (usize, usize),
-        rows: (usize, usize),
-        mut f: impl FnMut(u32, &Disk),
-    ) {
-        for row in rows.0..=rows.1 {
-            for col in cols.0..=cols.1 {
-                let mut j = self.grid.head[row * self.grid.nx + col];
-                while j != NONE {
-                    let o = &self.disks[j as usize];
-                    if j as usize != i {
-                        f(j, o);
-                    }
-                    j = o.next;
-                }
-            }
-        }
-    }
-
-    /// [`Simulation::pairs`] under drag: the pairs' roots are compared in τ (the same
-    /// order as in time), and only the earliest is mapped back to time.
-    fn pairs_dragged(
-        &self,
-        i: usize,
-        d: &Disk,
-        cols: (usize, usize),
-        rows: (usize, usize),
-        e: &mut NextEvent,
-        flight: Flight,
-    ) {
-        let (now, gamma) = (self.now, flight.gamma);
-        // Roots at τ ≥ 1/γ are never reached.
-        let mut best = if e.t < NEVER {
-            drag::tau(gamma, e.t - now).min(1.0 / gamma)
-        } else {
-            1.0 / gamma
-        };
-        let mut found = None;
-        let mut test = |j: u32, (ox, oy, ovx, ovy): (f64, f64, f64, f64), count: u32| {
-            let tau = pair_contact_time(ox - d.x, oy - d.y, ovx - d.vx, ovy - d.vy, 1.0);
-            if tau < best {
-                best = tau;
-                found = Some((j, count));
-            }
-        };
-        if DragFrame::usable(flight) {
-            self.drag_frame
-                .with(flight, now, self.disks.len(), |frame| {
-                    self.flying_in(i, cols, rows, |j, o| {
-                        test(j, frame.fly(j as usize, o), o.count);
-                    });
-                });
-        } else {
-            self.flying_in(i, cols, rows, |j, o| {
-                test(j, flight.fly(o.x, o.y, o.vx, o.vy, now - o.t), o.count);
-            });
-        }
-        if let Some((j, count)) = found {
-            let t = now + drag::t_of_tau(gamma, best);
-            if t < e.t {
-                e.t = t;
-                e.kind = EventKind::Pair;
-                e.partner = j;
-                e.partner_count = count;
-            }
         }
     }
 
@@ -446,4 +264,77 @@ impl Simulation {
         }
         e
     }
+}
+
+/// The search of one disk's pairs with the disks in flight of a block of cells, written
+/// once for every flight ([`PairScan`]): the roots are compared on the flight's clock and
+/// only the earliest is mapped back to time. Without friction this is the hottest loop of
+/// a scene, inlined with the parabolas' flight (no closure, no test of the flight law per
+/// pair).
+struct BlockPairs<'a> {
+    sim: &'a Simulation,
+    /// The disk whose pairs are searched, and its state now.
+    i: usize,
+    d: &'a Disk,
+    /// The block: columns and rows, inclusive.
+    cols: (usize, usize),
+    rows: (usize, usize),
+    /// The disk's earliest event so far, lowered to a pair if one is earlier.
+    e: &'a mut NextEvent,
+}
+
+impl PairScan for BlockPairs<'_> {
+    #[inline(always)]
+    fn scan<N: NeighbourFlight, C: PairClock>(self, neighbours: N, clock: C) {
+        let BlockPairs {
+            sim,
+            i,
+            d,
+            cols,
+            rows,
+            e,
+        } = self;
+        // The references as the arguments of a function, where the compiler knows they do
+        // not alias (fields of a struct lose that): the event's writes then leave the
+        // grid's and the disks' loads in registers.
+        scan_block(sim, i, d, cols, rows, e, neighbours, clock);
+    }
+}
+
+/// [`BlockPairs::scan`] with its parts as arguments.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn scan_block<N: NeighbourFlight, C: PairClock>(
+    sim: &Simulation,
+    i: usize,
+    d: &Disk,
+    cols: (usize, usize),
+    rows: (usize, usize),
+    e: &mut NextEvent,
+    mut neighbours: N,
+    mut clock: C,
+) {
+    // Locals, not loads through the references: the neighbours' flight may write (the
+    // decay clock's cache), and the compiler cannot tell that it leaves these be.
+    let (x, y, vx, vy) = (d.x, d.y, d.vx, d.vy);
+    let (head, nx, disks) = (&sim.grid.head[..], sim.grid.nx, &sim.disks[..]);
+    let mut best = clock.reading(e.t - sim.now);
+    for row in rows.0..=rows.1 {
+        for col in cols.0..=cols.1 {
+            let mut j = head[row * nx + col];
+            while j != NONE {
+                let o = &disks[j as usize];
+                if j as usize != i {
+                    let (ox, oy, ovx, ovy) = neighbours.fly(j as usize, o);
+                    let t = pair_contact_time(ox - x, oy - y, ovx - vx, ovy - vy, 1.0);
+                    if t < best {
+                        best = t;
+                        clock.hit(e, t, j, o.count);
+                    }
+                }
+                j = o.next;
+            }
+        }
+    }
+    clock.finish(e, best);
 }

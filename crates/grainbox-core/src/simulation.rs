@@ -4,9 +4,9 @@ use crate::calendar::CalendarQueue;
 use crate::cells::{CellGrid, NONE};
 use crate::counters::EventCounters;
 use crate::disk::{CellSide, Disk, EventKind, NextEvent};
-use crate::drag_frame::DragFrame;
 use crate::dynamics::NEVER;
 use crate::effects::{Effects, LocalKind, PerLocalKind, Systems, Touch};
+use crate::flight::DecayClock;
 use crate::geometry::{BoxGeometry, RADIUS};
 use crate::observables::Observables;
 use crate::params::{ParamError, ParamKey, SimParams};
@@ -119,8 +119,8 @@ pub struct Simulation {
     /// Jams resolved in a row ([`crate::jam::JAM_STREAK`]) and the global time, s, of the
     /// last.
     pub(super) jams: (u32, f64),
-    /// Factors that fly neighbours to now under drag (`drag_frame.rs`).
-    pub(super) drag_frame: DragFrame,
+    /// Factors that fly neighbours to now under drag (`flight/decay_clock.rs`).
+    pub(super) decay_clock: DecayClock,
 }
 
 impl Simulation {
@@ -156,7 +156,7 @@ impl Simulation {
             stall: None,
             watch: StallWatch::new(0.0, 0),
             jams: (0, f64::NEG_INFINITY),
-            drag_frame: DragFrame::default(),
+            decay_clock: DecayClock::default(),
         };
         sim.rebuild();
         Ok(sim)

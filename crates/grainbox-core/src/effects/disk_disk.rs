@@ -1,7 +1,7 @@
 //! The interaction: collisions of two smooth disks with normal restitution α (elastic
 //! under the collapse guards); the tangential velocities are kept and momentum is
 //! conserved exactly. Two disks in flight meet at a root of a quadratic
-//! ([`crate::dynamics::pair_contact_time`]: gravity cancels in the relative motion); a
+//! ([`crate::flight::parabola::pair_contact_time`]: gravity cancels in the relative motion); a
 //! disk in flight meets one at rest on the base ([`RestingPair`]) by a bounded root search.
 //! The cell grid finds the partners.
 //!

@@ -1,7 +1,7 @@
 //! Friction during flight, dv/dt = −γ·v (beads rolling on the plate). Absent (and free)
 //! unless γ > 0. Two ways to run it:
 //! - **exact** (`friction_dt` = 0, the default): the drag is part of every flight, in
-//!   closed form ([`crate::drag`], through [`crate::flight::Flight`]); no events of its
+//!   closed form ([`crate::flight::drag`], through [`crate::flight::Flight`]); no events of its
 //!   own, no re-prediction;
 //! - **time-stepped** (`friction_dt` > 0): the paper's time-discretized MD, kept for
 //!   comparison and as an accuracy knob: flights stay parabolas and every `dt` a system

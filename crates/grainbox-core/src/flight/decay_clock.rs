@@ -1,4 +1,5 @@
-//! Neighbours flown to now under drag with a multiply instead of a series.
+//! The shared decay clock: neighbours flown to now under drag with a multiply instead of a
+//! series.
 //!
 //! A pair test flies its neighbour j from its own time t_j to now, which under drag needs
 //! e^(−γ(now − t_j)). That factor is the product e^(−γ(now − s₀))·e^(γ(t_j − s₀)) of one
@@ -6,22 +7,23 @@
 //! computed once per time, the second once per state of disk j (cached by t_j), and the
 //! flight is then τ = (1 − e)/γ, φ = (Δt − τ)/γ. The origin is the last multiple of 1/γ
 //! before now, so that γ(now − s₀) < 1 and both exponents stay small and their rounding (≲ 4e-16 in
-//! e) costs at most ≈ g·4e-16/γ² in a neighbour's height: [`DragFrame::usable`] accepts a
-//! drag only where that stays below [`MAX_ERROR`] (the series of [`crate::drag`] serve the
+//! e) costs at most ≈ g·4e-16/γ² in a neighbour's height: [`DecayClock::usable`] accepts a
+//! drag only where that stays below [`MAX_ERROR`] (the series of [`super::drag`] serve the
 //! rest, whose flights are short in γt).
 
 use std::cell::RefCell;
 
+use super::Flight;
+use super::drag;
+use super::pairs::NeighbourFlight;
 use crate::disk::Disk;
-use crate::drag;
-use crate::flight::Flight;
 
 /// The largest error (mm) a neighbour's position may take from the frame's rounding.
 pub const MAX_ERROR: f64 = 1e-11;
 
 /// The cache of the per-time and per-state factors (one per simulation).
 #[derive(Clone, Debug, Default)]
-pub struct DragFrame {
+pub struct DecayClock {
     inner: RefCell<Cache>,
 }
 
@@ -50,7 +52,7 @@ pub struct Frame<'a> {
     disks: &'a mut [(f64, f64)],
 }
 
-impl DragFrame {
+impl DecayClock {
     /// Whether the frame flies neighbours within [`MAX_ERROR`] under `flight` (a drag
     /// with γ² ≥ g·4e-16/[`MAX_ERROR`]).
     #[inline]
@@ -60,13 +62,7 @@ impl DragFrame {
 
     /// Runs `f` with the frame of `flight` (a drag) at local time `now`, for `n` disks.
     #[inline]
-    pub fn with<R>(
-        &self,
-        flight: Flight,
-        now: f64,
-        n: usize,
-        f: impl FnOnce(&mut Frame<'_>) -> R,
-    ) -> R {
+    pub fn with<R>(&self, flight: Flight, now: f64, n: usize, f: impl FnOnce(Frame<'_>) -> R) -> R {
         let mut cache = self.inner.borrow_mut();
         let gamma = flight.gamma;
         if cache.gamma != gamma || cache.disks.len() != n {
@@ -94,7 +90,7 @@ impl DragFrame {
             ref mut disks,
             ..
         } = *cache;
-        f(&mut Frame {
+        f(Frame {
             g: flight.g,
             gamma,
             inv_gamma: 1.0 / gamma,
@@ -125,6 +121,13 @@ impl Frame<'_> {
     }
 }
 
+impl NeighbourFlight for Frame<'_> {
+    #[inline(always)]
+    fn fly(&mut self, j: usize, o: &Disk) -> (f64, f64, f64, f64) {
+        Frame::fly(self, j, o)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -136,14 +139,14 @@ mod tests {
         let g = 350.0;
         for gamma in [0.2, 0.3, 1.0, 3.0, 30.0] {
             let flight = Flight { g, gamma };
-            assert!(DragFrame::usable(flight));
-            let frame = DragFrame::default();
+            assert!(DecayClock::usable(flight));
+            let frame = DecayClock::default();
             let mut worst: f64 = 0.0;
             for k in 0..400 {
                 let now = 10.0 + (k as f64) * 0.01 / gamma;
                 let dt = (k % 50) as f64 * 0.1 / gamma * ((k % 7) as f64 / 7.0);
                 let o = Disk::new(3.0, 40.0, 120.0, -80.0, now - dt);
-                let (x, y, vx, vy) = frame.with(flight, now, 1, |f| f.fly(0, &o));
+                let (x, y, vx, vy) = frame.with(flight, now, 1, |mut f| f.fly(0, &o));
                 // The flight the frame sees (now − t_j, not `dt` before rounding).
                 let dt = now - o.t;
                 let (x1, y1, vx1, vy1) = drag::fly(o.x, o.y, o.vx, o.vy, g, gamma, dt);
@@ -157,7 +160,7 @@ mod tests {
             }
             assert!(worst < MAX_ERROR, "γ = {gamma}: {worst:e} mm");
         }
-        assert!(!DragFrame::usable(Flight {
+        assert!(!DecayClock::usable(Flight {
             g: 350.0,
             gamma: 0.1
         }));
@@ -171,12 +174,12 @@ mod tests {
             g: 350.0,
             gamma: 0.7,
         };
-        let warm = DragFrame::default();
+        let warm = DecayClock::default();
         for k in 0..300 {
             let now = 3.0 + (k as f64) * 0.037;
             let o = Disk::new(3.0, 40.0, 120.0, -80.0, now - 0.013 * (k % 11) as f64);
-            let a = warm.with(flight, now, 1, |f| f.fly(0, &o));
-            let b = DragFrame::default().with(flight, now, 1, |f| f.fly(0, &o));
+            let a = warm.with(flight, now, 1, |mut f| f.fly(0, &o));
+            let b = DecayClock::default().with(flight, now, 1, |mut f| f.fly(0, &o));
             assert_eq!(a, b, "now = {now}");
         }
     }

@@ -21,6 +21,9 @@
 //! [`crate::observables`] are evaluated as t^k times a function of z = γt, by its Taylor
 //! series below z = 1.
 
+use super::Flight;
+use super::pairs::{NeighbourFlight, PairClock};
+use crate::disk::{CellSide, Disk, EventKind, NextEvent};
 use crate::dynamics::NEVER;
 
 /// (1 − e^(−z))/z, accurate for every z ≥ 0 (1 at z = 0).
@@ -196,7 +199,7 @@ pub fn motion(p: f64, v: f64, a: f64, gamma: f64, s: f64) -> (f64, f64, f64) {
 }
 
 /// Time (s) until the gap h(t) = h0 + vn·τ + an·φ first closes from above, under drag
-/// `gamma` > 0: the drag counterpart of [`crate::dynamics::plane_contact_time`], with the
+/// `gamma` > 0: the drag counterpart of [`super::parabola::plane_contact_time`], with the
 /// same conventions (h0 is clamped at 0; a touching gap that approaches, or is pressed
 /// shut at rest, closes now; one that opens waits for the next closing).
 pub fn gap_time(h0: f64, vn: f64, an: f64, gamma: f64) -> f64 {
@@ -355,6 +358,131 @@ pub fn fall_tau(fall: f64, v: f64, g: f64, gamma: f64, tau_max: f64) -> f64 {
     t
 }
 
+/// Time (s) until a disk `d` in flight under gravity `g` (mm/s²) and drag `gamma` (1/s > 0)
+/// leaves the cell spanning `xs` × `ys` (mm; infinite ends are never crossed), and through
+/// which side: the parabola's [`super::parabola::cell_exit`] in τ, where x is linear (one
+/// logarithm maps the earliest edge back to time). The height rises to one apex, then
+/// falls; a horizontal edge is searched for only if the parabolas that bound the height in
+/// τ (y0 + v·τ − g·τ²/2 above it, y0 + v·τ − g·τ²/(2(1 − γτ)) below) say it can be reached
+/// before the vertical one ([`rise_tau`], [`fall_tau`]).
+pub fn cell_exit(
+    d: &Disk,
+    g: f64,
+    gamma: f64,
+    (x_lo, x_hi): (f64, f64),
+    (y_lo, y_hi): (f64, f64),
+) -> (f64, CellSide) {
+    // τ never reaches 1/γ (the disk stops short of it).
+    let mut best = 1.0 / gamma;
+    let mut side = CellSide::Up;
+    if d.vx > 0.0 && x_hi < f64::INFINITY {
+        best = best.min((x_hi - d.x).max(0.0) / d.vx);
+        side = CellSide::Right;
+    } else if d.vx < 0.0 && x_lo > f64::NEG_INFINITY {
+        best = best.min((d.x - x_lo).max(0.0) / -d.vx);
+        side = CellSide::Left;
+    }
+    if y_hi < f64::INFINITY && d.vy > 0.0 {
+        // The highest point before `best`: the apex (v_y = 0 at τ = v_y/(γ·v_y + g)).
+        let top = (d.vy / (gamma * d.vy + g)).min(best);
+        if d.y + top * (d.vy - 0.5 * g * top) >= y_hi {
+            let t = rise_tau(y_hi - d.y, d.vy, g, gamma, best);
+            if t < best {
+                best = t;
+                side = CellSide::Up;
+            }
+        }
+    }
+    if y_lo > f64::NEG_INFINITY {
+        // The lowest point before `best` is at one of its ends.
+        let u = gamma * best;
+        let low = if u < 1.0 {
+            d.y + best * (d.vy - 0.5 * g * best / (1.0 - u))
+        } else {
+            f64::NEG_INFINITY
+        };
+        if low <= y_lo {
+            let t = fall_tau(d.y - y_lo, d.vy, g, gamma, best);
+            if t < best {
+                best = t;
+                side = CellSide::Down;
+            }
+        }
+    }
+    (t_of_tau(gamma, best), side)
+}
+
+/// Pair roots compared in τ under drag `gamma` (1/s) from local time `now` (s): the
+/// earliest is mapped back to time once, at the end (roots at τ ≥ 1/γ are never reached:
+/// the disks stop first).
+#[derive(Clone, Copy, Debug)]
+pub struct InTau {
+    gamma: f64,
+    now: f64,
+    /// The partner of the earliest root so far and its collision count.
+    found: Option<(u32, u32)>,
+}
+
+impl InTau {
+    /// The clock of a search at local time `now` under drag `gamma`.
+    #[inline(always)]
+    pub fn new(gamma: f64, now: f64) -> Self {
+        Self {
+            gamma,
+            now,
+            found: None,
+        }
+    }
+}
+
+impl PairClock for InTau {
+    #[inline(always)]
+    fn reading(&self, dt: f64) -> f64 {
+        if dt < NEVER {
+            tau(self.gamma, dt).min(1.0 / self.gamma)
+        } else {
+            1.0 / self.gamma
+        }
+    }
+
+    #[inline(always)]
+    fn hit(&mut self, _e: &mut NextEvent, _reading: f64, j: u32, count: u32) {
+        self.found = Some((j, count));
+    }
+
+    #[inline(always)]
+    fn finish(&mut self, e: &mut NextEvent, reading: f64) {
+        if let Some((j, count)) = self.found {
+            let t = self.now + t_of_tau(self.gamma, reading);
+            if t < e.t {
+                e.t = t;
+                e.kind = EventKind::Pair;
+                e.partner = j;
+                e.partner_count = count;
+            }
+        }
+    }
+}
+
+/// Neighbours of a pair search under drag, each flown to local time `now` (s) by the
+/// series ([`fly`]): for drags too weak for the shared decay clock
+/// ([`super::decay_clock::DecayClock::usable`]).
+#[derive(Clone, Copy, Debug)]
+pub struct DragSeries {
+    /// The flight law (γ > 0).
+    pub flight: Flight,
+    /// The time the neighbours are flown to, local s.
+    pub now: f64,
+}
+
+impl NeighbourFlight for DragSeries {
+    #[inline(always)]
+    fn fly(&mut self, _j: usize, o: &Disk) -> (f64, f64, f64, f64) {
+        let Flight { g, gamma } = self.flight;
+        fly(o.x, o.y, o.vx, o.vy, g, gamma, self.now - o.t)
+    }
+}
+
 /// {t ≥ 0: p(t) ≥ `level`} for p(t) = p0 + v·τ − g·φ (g ≥ 0), as a closed interval (its end
 /// may be ∞), if not empty: the drag counterpart of the parabola's.
 pub fn at_least(p0: f64, v: f64, g: f64, gamma: f64, level: f64) -> Option<(f64, f64)> {
@@ -441,7 +569,7 @@ mod tests {
         }
         // γ → 0: the parabola.
         let p = fly(x, y, vx, vy, g, 1e-12, t);
-        let q = crate::dynamics::fly(x, y, vx, vy, g, t);
+        let q = crate::flight::parabola::fly(x, y, vx, vy, g, t);
         for (u, v) in [(p.0, q.0), (p.1, q.1), (p.2, q.2), (p.3, q.3)] {
             assert!((u - v).abs() < 1e-9, "{u} vs {v}");
         }
@@ -490,7 +618,7 @@ mod tests {
         assert!(gap_time(0.0, 10.0, -700.0, gamma) > 0.0);
         // γ → 0: the parabola's root.
         let t = gap_time(10.0, 100.0, -700.0, 1e-9);
-        let p = crate::dynamics::plane_contact_time(10.0, 100.0, -700.0);
+        let p = crate::flight::parabola::plane_contact_time(10.0, 100.0, -700.0);
         assert!((t / p - 1.0).abs() < 1e-8, "{t} vs {p}");
     }
 

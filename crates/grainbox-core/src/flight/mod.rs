@@ -1,11 +1,29 @@
-//! How a disk flies between events: a parabola under gravity, or, with exact friction on,
-//! the closed-form flight under gravity and linear drag ([`crate::drag`]). Every
-//! prediction and every move goes through a [`Flight`]; without friction each of its
-//! methods runs the parabola's code unchanged (one predictable branch), so a scene
-//! without friction keeps its trajectories bit for bit.
+//! How a disk flies between events, in one place: a parabola under gravity
+//! ([`parabola`]), or, with exact friction on, the closed-form flight under gravity and
+//! linear drag ([`drag`]), whose pair searches fly their neighbours on a shared decay
+//! clock ([`decay_clock`]). Every prediction and every move goes through a [`Flight`], the
+//! one interface the scheduler and the effects call whatever γ is: its methods test γ = 0
+//! once and run the parabola's code inlined (one predictable branch), so a scene without
+//! friction keeps its trajectories, and its speed, bit for bit. The pair search's view of
+//! flight (neighbours flown to now, roots compared in t or τ) is [`pairs`]; the gas's
+//! running sums in flight are [`sums`].
+//!
+//! A new kind of flight is a file here with its flight, its contact times, its
+//! [`pairs::NeighbourFlight`] (and a [`pairs::PairClock`] if its pair roots are not
+//! compared in time or τ), and one branch in each method of [`Flight`].
 
-use crate::drag;
-use crate::dynamics::{self, NEVER};
+pub mod decay_clock;
+pub mod drag;
+pub mod pairs;
+pub mod parabola;
+pub mod sums;
+
+pub use decay_clock::DecayClock;
+pub use pairs::{NeighbourFlight, PairClock, PairScan};
+pub use sums::{FlightSums, FlownSums};
+
+use crate::disk::{CellSide, Disk};
+use crate::dynamics::{NEVER, intervals_between};
 
 /// The flight law of a scene.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -17,11 +35,22 @@ pub struct Flight {
 }
 
 impl Flight {
+    /// Time (s) until disk `d` (in flight, at its own time) leaves the cell spanning `xs` ×
+    /// `ys` (mm; infinite ends are never crossed), and through which side.
+    #[inline(always)]
+    pub fn cell_exit(&self, d: &Disk, xs: (f64, f64), ys: (f64, f64)) -> (f64, CellSide) {
+        if self.gamma == 0.0 {
+            parabola::cell_exit(d, self.g, xs, ys)
+        } else {
+            drag::cell_exit(d, self.g, self.gamma, xs, ys)
+        }
+    }
+
     /// Position and velocity (x, y, vx, vy) after `dt` s from (x, y, vx, vy), mm and mm/s.
     #[inline(always)]
     pub fn fly(&self, x: f64, y: f64, vx: f64, vy: f64, dt: f64) -> (f64, f64, f64, f64) {
         if self.gamma == 0.0 {
-            dynamics::fly(x, y, vx, vy, self.g, dt)
+            parabola::fly(x, y, vx, vy, self.g, dt)
         } else {
             drag::fly(x, y, vx, vy, self.g, self.gamma, dt)
         }
@@ -29,22 +58,22 @@ impl Flight {
 
     /// Time (s) until the gap to a plane, h0 mm now, closing at −`vn` mm/s, with gravity's
     /// component `an` mm/s² along the plane's normal, first closes
-    /// ([`dynamics::plane_contact_time`]'s conventions).
+    /// ([`parabola::plane_contact_time`]'s conventions).
     #[inline(always)]
     pub fn plane_time(&self, h0: f64, vn: f64, an: f64) -> f64 {
         if self.gamma == 0.0 {
-            dynamics::plane_contact_time(h0, vn, an)
+            parabola::plane_contact_time(h0, vn, an)
         } else {
             drag::gap_time(h0, vn, an, self.gamma)
         }
     }
 
     /// Time (s) until two disks in flight, relative position (dx, dy) mm and relative
-    /// velocity (dvx, dvy) mm/s, touch ([`dynamics::pair_contact_time`]; under drag the
+    /// velocity (dvx, dvy) mm/s, touch ([`parabola::pair_contact_time`]; under drag the
     /// same root in τ, mapped back to time).
     #[inline(always)]
     pub fn pair_time(&self, dx: f64, dy: f64, dvx: f64, dvy: f64) -> f64 {
-        let t = dynamics::pair_contact_time(dx, dy, dvx, dvy, 1.0);
+        let t = parabola::pair_contact_time(dx, dy, dvx, dvy, 1.0);
         if self.gamma == 0.0 || t == NEVER {
             t
         } else {
@@ -53,7 +82,7 @@ impl Flight {
     }
 
     /// The times at which a height p (mm, velocity `v` mm/s now, falling under gravity)
-    /// lies in [lo, hi] ([`dynamics::band_intervals`]).
+    /// lies in [lo, hi] ([`parabola::band_intervals`]).
     #[inline]
     pub fn band_intervals_y(&self, p0: f64, v: f64, lo: f64, hi: f64) -> [Option<(f64, f64)>; 2] {
         self.band_intervals(p0, v, self.g, lo, hi)
@@ -68,10 +97,10 @@ impl Flight {
 
     fn band_intervals(&self, p0: f64, v: f64, g: f64, lo: f64, hi: f64) -> [Option<(f64, f64)>; 2] {
         if self.gamma == 0.0 {
-            dynamics::band_intervals(p0, v, g, lo, hi)
+            parabola::band_intervals(p0, v, g, lo, hi)
         } else {
             let gamma = self.gamma;
-            dynamics::intervals_between(|level| drag::at_least(p0, v, g, gamma, level), lo, hi)
+            intervals_between(|level| drag::at_least(p0, v, g, gamma, level), lo, hi)
         }
     }
 
@@ -107,6 +136,18 @@ impl Flight {
         } else {
             let (ax, ay) = (self.gamma * vx, self.g + self.gamma * vy);
             (ax * ax + ay * ay).sqrt()
+        }
+    }
+
+    /// How hard a disk with vertical velocity `vy` (mm/s) is pressed onto a support that
+    /// gravity and the support's own acceleration press it onto with `push` mm/s²: under
+    /// drag γ·v_y more (drag slows a rising disk more than gravity alone).
+    #[inline]
+    pub fn pressed(&self, push: f64, vy: f64) -> f64 {
+        if self.gamma == 0.0 {
+            push
+        } else {
+            push + self.gamma * vy
         }
     }
 
