@@ -178,6 +178,8 @@ impl Simulation {
     /// Applies `p` in place; on error `self` is left half-changed, so callers work on a
     /// clone. The rebuild restarts every system: a change that was waiting is superseded.
     fn apply(&mut self, p: SimParams) -> Result<(), ParamError> {
+        // The running sums reach now under the old effects.
+        self.observe_now();
         self.sync_all();
         // Disks at rest take off with the base's velocity: the base may change under them.
         self.wake_all();

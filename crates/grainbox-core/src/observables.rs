@@ -4,8 +4,10 @@
 //! e^(−γt), τ and φ: [`crate::flight::sums`]); a disk at rest on a fixed floor adds a
 //! constant, and one riding a moving base (the piston) what that base says
 //! ([`Base::riding_integrals`]). The integrals are therefore exact, and
-//! events add their jumps. O(1) per event, and only when a run asks for it
-//! ([`crate::Simulation::enable_observables`]).
+//! events add their jumps. The sums are moved on only where they change or are read (a
+//! velocity jump, a disk coming to rest or taking off, a sample, a run's end, a change of
+//! the effects): O(1) per such event, none per cell crossing, and only when a run asks for
+//! them ([`crate::Simulation::enable_observables`]).
 
 use crate::effects::Base;
 use crate::flight::{Flight, FlightSums};

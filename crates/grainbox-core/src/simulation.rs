@@ -358,6 +358,7 @@ impl Simulation {
     pub(super) fn kick(&mut self, i: usize, vx: f64, vy: f64) {
         let d = &mut self.disks[i];
         if let Some(obs) = &mut self.observables {
+            obs.advance(self.now, self.effects.flight(), self.effects.moving_base());
             obs.kick(d.vx, d.vy, vx, vy);
         }
         d.vx = vx;
@@ -376,6 +377,7 @@ impl Simulation {
         let mut watch = self.watch;
         let end = self.run_watched(t_end, max_events, sampler, &mut watch);
         self.watch = watch;
+        self.observe_now();
         end
     }
 
@@ -407,6 +409,7 @@ impl Simulation {
             }
             let (disk, kind) = if t_sample <= t && t_sample <= t_system {
                 self.advance_clock(t_sample);
+                self.observe_now();
                 sampler.sample(self);
                 t_sample = sampler.next_sample_time() - self.epoch;
                 (None, "sample")
@@ -521,6 +524,15 @@ impl Simulation {
         if t > self.now {
             self.now = t;
         }
+    }
+
+    /// Brings the running sums ([`Observables`]) to the current time. They are moved on
+    /// only where they change or are read (a velocity jump, a disk coming to rest or
+    /// taking off, a sample, the end of a run, a change of the effects), not at every
+    /// event: between jumps each sum is a closed form in time, so one step over many
+    /// events is as exact as many.
+    #[inline]
+    pub(super) fn observe_now(&mut self) {
         if let Some(obs) = &mut self.observables {
             obs.advance(self.now, self.effects.flight(), self.effects.moving_base());
         }
@@ -694,6 +706,7 @@ impl Simulation {
 
     /// Moves the local time origin to now.
     fn rebase(&mut self) {
+        self.observe_now();
         self.sync_all();
         let shift = self.now;
         for d in &mut self.disks {
@@ -816,11 +829,25 @@ impl Simulation {
             .fly(d.x, d.y, d.vx, d.vy, self.now - d.t)
     }
 
-    /// Calls `f(x, y, vx, vy)` for every disk, at the current time.
+    /// Calls `f(x, y, vx, vy)` for every disk, at the current time (each as
+    /// [`Simulation::disk`] gives it; the flight law and the base's motion are looked up
+    /// once, not per disk).
+    #[inline]
     pub fn for_each_disk(&self, mut f: impl FnMut(f64, f64, f64, f64)) {
-        for i in 0..self.disks.len() {
-            let (x, y, vx, vy) = self.disk(i);
-            f(x, y, vx, vy);
+        let (flight, now) = (self.effects.flight(), self.now);
+        let riding = if self.n_resting > 0 {
+            let base = self.effects.base();
+            base.map_or((0.0, 0.0), |b| (b.height(now), b.velocity(now)))
+        } else {
+            (0.0, 0.0)
+        };
+        for (i, d) in self.disks.iter().enumerate() {
+            if self.n_resting > 0 && self.resting[i] {
+                f(d.x, d.y + riding.0, 0.0, riding.1);
+            } else {
+                let (x, y, vx, vy) = flight.fly(d.x, d.y, d.vx, d.vy, now - d.t);
+                f(x, y, vx, vy);
+            }
         }
     }
 

@@ -444,3 +444,71 @@ fn the_piston_releases_a_disk_where_gravity_and_drag_no_longer_press_it() {
         );
     }
 }
+
+/// Checks the running sums against the disks at every sample: kinetic energy and summed
+/// height, to 1e-9 relative; counts the samples and the disks seen at rest.
+struct SumsAgree {
+    next: f64,
+    samples: u32,
+    max_resting: usize,
+}
+
+impl Sampler for SumsAgree {
+    fn next_sample_time(&self) -> f64 {
+        self.next
+    }
+    fn sample(&mut self, sim: &Simulation) {
+        let obs = sim.observables().expect("enabled");
+        let mut height = 0.0;
+        sim.for_each_disk(|_, y, _, _| height += y);
+        let kinetic = sim.kinetic_energy();
+        let t = sim.time();
+        assert!(
+            (obs.kinetic - kinetic).abs() <= 1e-9 * kinetic.abs().max(1.0),
+            "t = {t}: running kinetic {} against {kinetic}",
+            obs.kinetic
+        );
+        assert!(
+            (obs.height - height).abs() <= 1e-9 * height.abs().max(1.0),
+            "t = {t}: running height {} against {height}",
+            obs.height
+        );
+        self.samples += 1;
+        self.max_resting = self.max_resting.max(sim.resting());
+        self.next += 1e-3;
+    }
+}
+
+/// The running sums are moved on only where they change or are read (velocity jumps,
+/// disks coming to rest and taking off, samples, a run's end): in a pile on a Γ = 2, 10 Hz
+/// piston, whose disks rest, ride and are released every period, they agree with the
+/// disks at every millisecond and at the end of every run (a take-off that does not first
+/// bring the sums to its time leaves them 6e-6 off by t = 0.073 s; a sample that does not,
+/// 30 % off at once).
+#[test]
+fn running_sums_follow_disks_that_rest_ride_and_take_off() {
+    let mut sim = Simulation::new(pile_on_piston(120, 15.0, 10.0, 2.0), 2).expect("valid");
+    sim.enable_observables();
+    let mut check = SumsAgree {
+        next: 0.0,
+        samples: 0,
+        max_resting: 0,
+    };
+    for k in 1..=5 {
+        let end = sim.run(0.1 * k as f64, 20_000_000, &mut check);
+        assert_eq!(end, RunEnd::Time, "{:?}", sim.stall());
+        let obs = *sim.observables().expect("enabled");
+        let kinetic = sim.kinetic_energy();
+        assert!(
+            (obs.kinetic - kinetic).abs() <= 1e-9 * kinetic.max(1.0),
+            "after run {k}: {} against {kinetic}",
+            obs.kinetic
+        );
+    }
+    assert!(check.samples >= 500, "{} samples", check.samples);
+    assert!(
+        check.max_resting >= 20,
+        "at most {} disks at rest",
+        check.max_resting
+    );
+}
