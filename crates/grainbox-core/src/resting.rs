@@ -793,9 +793,8 @@ impl Simulation {
         let (cell, y_frame) = (d.cell as usize, d.y);
         self.link(i, cell);
         let riding = self.effects.moving_base().is_some();
-        let (now, flight, base) = (self.now, self.effects.flight(), self.effects.moving_base());
+        self.observe_now();
         if let Some(obs) = &mut self.observables {
-            obs.advance(now, flight, base);
             obs.rest(y_frame, riding);
         }
         if self.n_resting == 1 {
@@ -823,9 +822,8 @@ impl Simulation {
         let base = LocalKind::Base as usize;
         self.impulses.given[base] += self.effects.gravity * self.time() + vp;
         let riding = self.effects.moving_base().is_some();
-        let (now, flight, base) = (self.now, self.effects.flight(), self.effects.moving_base());
+        self.observe_now();
         if let Some(obs) = &mut self.observables {
-            obs.advance(now, flight, base);
             obs.take_off(y_frame, riding);
         }
         if self.n_resting == 0 {
