@@ -9,9 +9,10 @@
 //! when the window is used up it restarts at the earliest overflow time, with its bin
 //! width re-fitted to the spread of the pending times (about two entries per bin).
 //!
-//! It replaced the indexed binary heap ([`crate::heap`]) because whole simulations ran
-//! faster with it: most updates move an entry between two lists instead of up or down a
-//! heap of N entries (the measurements: `docs/benchmarks.md`, "Event queue").
+//! It replaced the indexed binary heap (`crate::heap`, behind the `reference-heap`
+//! feature) because whole simulations ran faster with it: most updates move an entry
+//! between two lists instead of up or down a heap of N entries (the measurements:
+//! `docs/benchmarks.md`, "Event queue").
 //!
 //! Order is exact: an entry belongs to bin ⌊(t − t₀)/w⌋ computed in one way everywhere,
 //! which is monotone in t, so no entry of a later bin is earlier than one in the heap.

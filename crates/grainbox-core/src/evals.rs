@@ -1,6 +1,6 @@
 //! Counts of the evaluations each effect makes, for the tests that check "an effect that
 //! is off costs nothing" without a clock (`tests/eval_counts.rs`). Only with the feature
-//! `eval-counts`: without it [`count_eval!`] expands to nothing, so a normal build has no
+//! `eval-counts`: without it `count_eval!` expands to nothing, so a normal build has no
 //! counter at all. The counts are per thread (tests run in parallel).
 
 /// What an effect evaluates, one counter each.

@@ -14,7 +14,7 @@
 //! its own acceleration), each contact opening at least at [`JAM_OPEN`]. The event loop
 //! then flies them exactly: a contact that gravity presses shut is met again about
 //! [`JAM_STEP`] later, not 10⁻¹⁰ s later. The answer is exact (least-distance
-//! programming, [`least_distance`]); sequential impulses, which converge like
+//! programming, `least_distance.rs`); sequential impulses, which converge like
 //! 1 − n_y² per sweep when the normals are nearly parallel (a row in a slot), are only the
 //! fallback where the exact answer finds the contacts contradictory.
 //!

@@ -1,7 +1,7 @@
 //! [`SimParams`]: every physical and numerical parameter of a run, as plain data, and
 //! [`SPECS`], the table of them (name, label, unit, kind, valid range, slider, doc) that
 //! every user reads: the command line, the URL, the JS hook, the app's panel, the A/B
-//! setting, saved settings ([`wire`]) and the blame of a refused change. Text becomes a
+//! setting, saved settings (`wire.rs`) and the blame of a refused change. Text becomes a
 //! typed [`ParamValue`] only at those edges ([`ParamKey::parse`], [`Setting::parse`]).
 //!
 //! Here: the struct, its defaults, its derived quantities and its resolved JSON form;
@@ -49,7 +49,7 @@ pub enum TopModel {
 
 /// Every parameter of a simulation. Plain data; [`SimParams::validate`] says whether a
 /// value set is physically possible, [`SimParams::set_value`] changes one key. Saved (serde)
-/// key by key through [`SPECS`]; older saves still load (see [`wire`]).
+/// key by key through [`SPECS`]; older saves still load (see `wire.rs`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimParams {
     /// Number of disks (default: 1000).
