@@ -447,41 +447,31 @@ impl Simulation {
         }
     }
 
-    /// The stall watch in `watch` tripped: the jam it names is answered
-    /// ([`Simulation::try_jam`]), or the run has stalled (recorded in
-    /// [`Simulation::stall`]); whether it stalled.
+    /// The stall watch in `watch` tripped: the jam of the disks it names is answered
+    /// ([`Simulation::resolve_jam`]) unless [`crate::jam::JAM_STREAK`] jams were answered
+    /// in a row already, or the run has stalled (recorded in [`Simulation::stall`]);
+    /// whether it stalled.
     #[cold]
     #[inline(never)]
     fn tripped(&mut self, watch: &mut StallWatch) -> bool {
-        if self.try_jam(watch) {
-            return false;
-        }
-        let guard = &self.effects.guard;
-        let unguarded = !guard.is_active() && guard.dissipative;
-        let stall = watch.stall(self.time(), self.now, unguarded);
-        log::error!("{stall}");
-        self.stall = Some(stall);
-        true
-    }
-
-    /// The stall watch in `watch` tripped: resolves the jam of the disks it names
-    /// ([`Simulation::resolve_jam`]) unless [`crate::jam::JAM_STREAK`] jams were resolved
-    /// in a row already; whether the run goes on.
-    fn try_jam(&mut self, watch: &mut StallWatch) -> bool {
         let t = self.time();
         if t - self.jams.1 > crate::jam::JAM_CLEAR {
             self.jams.0 = 0;
         }
-        if self.jams.0 >= crate::jam::JAM_STREAK {
-            return false;
+        if self.jams.0 < crate::jam::JAM_STREAK {
+            let seeds: Vec<usize> = watch.named().collect();
+            if self.resolve_jam(&seeds) {
+                self.jams = (self.jams.0 + 1, t);
+                self.counters.jams += 1;
+                watch.restart(self.now);
+                return false;
+            }
         }
-        let seeds: Vec<usize> = watch.named().collect();
-        if !self.resolve_jam(&seeds) {
-            return false;
-        }
-        self.jams = (self.jams.0 + 1, t);
-        self.counters.jams += 1;
-        watch.restart(self.now);
+        let guard = &self.effects.guard;
+        let unguarded = !guard.is_active() && guard.dissipative;
+        let stall = watch.stall(t, self.now, unguarded);
+        log::error!("{stall}");
+        self.stall = Some(stall);
         true
     }
 
@@ -820,8 +810,7 @@ impl Simulation {
         let d = &self.disks[i];
         if self.n_resting > 0 && self.resting[i] {
             // At rest on the base: held at its height above the surface.
-            let base = self.effects.base();
-            let (h, v) = base.map_or((0.0, 0.0), |b| (b.height(self.now), b.velocity(self.now)));
+            let (h, v) = self.base_motion();
             return (d.x, d.y + h, 0.0, v);
         }
         self.effects
@@ -836,8 +825,7 @@ impl Simulation {
     pub fn for_each_disk(&self, mut f: impl FnMut(f64, f64, f64, f64)) {
         let (flight, now) = (self.effects.flight(), self.now);
         let riding = if self.n_resting > 0 {
-            let base = self.effects.base();
-            base.map_or((0.0, 0.0), |b| (b.height(now), b.velocity(now)))
+            self.base_motion()
         } else {
             (0.0, 0.0)
         };

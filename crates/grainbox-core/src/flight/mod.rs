@@ -23,7 +23,7 @@ pub use pairs::{NeighbourFlight, PairClock, PairScan};
 pub use sums::{FlightSums, FlownSums};
 
 use crate::disk::{CellSide, Disk};
-use crate::dynamics::{NEVER, intervals_between};
+use crate::dynamics::intervals_between;
 
 /// The flight law of a scene.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -65,19 +65,6 @@ impl Flight {
             parabola::plane_contact_time(h0, vn, an)
         } else {
             drag::gap_time(h0, vn, an, self.gamma)
-        }
-    }
-
-    /// Time (s) until two disks in flight, relative position (dx, dy) mm and relative
-    /// velocity (dvx, dvy) mm/s, touch ([`parabola::pair_contact_time`]; under drag the
-    /// same root in τ, mapped back to time).
-    #[inline(always)]
-    pub fn pair_time(&self, dx: f64, dy: f64, dvx: f64, dvy: f64) -> f64 {
-        let t = parabola::pair_contact_time(dx, dy, dvx, dvy, 1.0);
-        if self.gamma == 0.0 || t == NEVER {
-            t
-        } else {
-            drag::t_of_tau(self.gamma, t)
         }
     }
 
@@ -139,15 +126,14 @@ impl Flight {
         }
     }
 
-    /// How hard a disk with vertical velocity `vy` (mm/s) is pressed onto a support that
-    /// gravity and the support's own acceleration press it onto with `push` mm/s²: under
-    /// drag γ·v_y more (drag slows a rising disk more than gravity alone).
+    /// A disk's acceleration in flight with velocity (vx, vy) mm/s: (0, −g), and under
+    /// drag −γ·v more, mm/s².
     #[inline]
-    pub fn pressed(&self, push: f64, vy: f64) -> f64 {
+    pub fn acceleration(&self, vx: f64, vy: f64) -> (f64, f64) {
         if self.gamma == 0.0 {
-            push
+            (0.0, -self.g)
         } else {
-            push + self.gamma * vy
+            (-self.gamma * vx, -self.g - self.gamma * vy)
         }
     }
 

@@ -169,7 +169,7 @@ impl Simulation {
         // Each member's acceleration in flight (gravity, and the drag under friction).
         let a: Vec<(f64, f64)> = v0
             .iter()
-            .map(|&(vx, vy)| (-flight.gamma * vx, -flight.g - flight.gamma * vy))
+            .map(|&(vx, vy)| flight.acceleration(vx, vy))
             .collect();
         let scale = v0
             .iter()
