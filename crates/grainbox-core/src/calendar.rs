@@ -7,7 +7,8 @@
 //! entry lands in the current bin, where the heap holds only a handful of entries; the
 //! earliest entry is the heap's root. When the heap runs dry the next bin is heapified;
 //! when the window is used up it restarts at the earliest overflow time, with its bin
-//! width re-fitted to the spread of the pending times (about two entries per bin).
+//! width re-fitted to the spread of the pending times (about one entry per bin, eight
+//! bins per entry).
 //!
 //! It replaced the indexed binary heap (`crate::heap`, behind the `reference-heap`
 //! feature) because whole simulations ran faster with it: most updates move an entry
@@ -16,11 +17,20 @@
 //!
 //! Order is exact: an entry belongs to bin ⌊(t − t₀)/w⌋ computed in one way everywhere,
 //! which is monotone in t, so no entry of a later bin is earlier than one in the heap.
-//! Runs are deterministic: the layout depends only on the sequence of updates.
+//! Simultaneous entries come out by slot, lowest first, whatever the layout: tuning the
+//! bins never changes a trajectory.
 
 /// Entries per bin at the front of the queue the bin width aims for (if the pending times
-/// were spread exponentially). Wider bins mean fewer, larger heap refills.
-const WIDTH_ENTRIES: f64 = 2.0;
+/// were spread exponentially). Wider bins mean fewer, larger heap refills; narrower ones a
+/// heap of one or two entries, whose updates branch less (`docs/benchmarks.md`, "Event
+/// queue").
+const WIDTH_ENTRIES: f64 = 1.0;
+
+/// Bins per slot (rounded up to a power of two). The window spans about
+/// `BINS_PER_SLOT · WIDTH_ENTRIES` times the mean gap between a slot's events, so most
+/// entries land in a bin, not in the overflow list, and the window restarts (a pass over
+/// every entry) less often.
+const BINS_PER_SLOT: usize = 8;
 
 /// Marks "no slot" in the links.
 const NIL: u32 = u32::MAX;
@@ -67,7 +77,7 @@ pub struct CalendarQueue {
 impl CalendarQueue {
     /// A queue with `slots` entries, every time infinite.
     pub fn new(slots: usize) -> Self {
-        let nbins = slots.next_power_of_two().max(16);
+        let nbins = (slots.next_power_of_two() * BINS_PER_SLOT).max(16);
         Self {
             times: vec![f64::INFINITY; slots],
             place: vec![Place::Never; slots],
@@ -318,9 +328,20 @@ impl CalendarQueue {
         }
     }
 
+    /// Whether slot `a`, at time `ta`, comes before slot `b`: by time, and a tie by slot,
+    /// so that which of two simultaneous events runs first does not depend on the queue's
+    /// layout (its bin width, its window).
     #[inline(always)]
-    fn key(&self, i: usize) -> f64 {
-        self.times[self.heap[i] as usize]
+    fn before(&self, (ta, a): (f64, u32), b: u32) -> bool {
+        let tb = self.times[b as usize];
+        ta < tb || (ta == tb && a < b)
+    }
+
+    /// The entry at heap position `i`: (time, slot).
+    #[inline(always)]
+    fn entry(&self, i: usize) -> (f64, u32) {
+        let slot = self.heap[i];
+        (self.times[slot as usize], slot)
     }
 
     #[inline(always)]
@@ -342,7 +363,7 @@ impl CalendarQueue {
         let last = self.heap.pop().expect("entry in the heap");
         if i < self.heap.len() {
             self.put(i, last);
-            if i > 0 && self.key((i - 1) / 2) > self.key(i) {
+            if i > 0 && self.before(self.entry(i), self.heap[(i - 1) / 2]) {
                 self.sift_up(i);
             } else {
                 self.sift_down(i);
@@ -353,10 +374,10 @@ impl CalendarQueue {
     #[inline]
     fn sift_up(&mut self, mut i: usize) {
         let slot = self.heap[i];
-        let t = self.times[slot as usize];
+        let entry = (self.times[slot as usize], slot);
         while i > 0 {
             let parent = (i - 1) / 2;
-            if self.key(parent) <= t {
+            if !self.before(entry, self.heap[parent]) {
                 break;
             }
             let p = self.heap[parent];
@@ -370,19 +391,18 @@ impl CalendarQueue {
     fn sift_down(&mut self, mut i: usize) {
         let n = self.heap.len();
         let slot = self.heap[i];
-        let t = self.times[slot as usize];
         loop {
             let l = 2 * i + 1;
             if l >= n {
                 break;
             }
             let r = l + 1;
-            let c = if r < n && self.key(r) < self.key(l) {
+            let c = if r < n && self.before(self.entry(r), self.heap[l]) {
                 r
             } else {
                 l
             };
-            if self.key(c) >= t {
+            if !self.before(self.entry(c), slot) {
                 break;
             }
             let s = self.heap[c];
@@ -427,6 +447,38 @@ mod tests {
             vec![(5, 0.25), (1, 1.0), (3, 1.5), (2, 2.0), (0, 3.0), (4, 4.0)]
         );
         assert_eq!(q.min().1, f64::INFINITY);
+    }
+
+    /// Ties come out by slot, whatever order they were filed in and wherever they sit
+    /// (heap, bin, overflow): the trajectory does not depend on the queue's layout.
+    #[test]
+    fn simultaneous_entries_come_out_by_slot() {
+        let n = 60;
+        let mut rng = SimRng::new(3);
+        let mut cal = CalendarQueue::new(n);
+        let mut order: Vec<usize> = (0..n).collect();
+        for i in (1..n).rev() {
+            order.swap(i, rng.below(i + 1));
+        }
+        // Five distinct times, each shared by twelve slots; one refiled later.
+        for &slot in &order {
+            cal.set(slot, (slot % 5) as f64);
+        }
+        cal.set(order[0], 9.0);
+        cal.set(order[0], (order[0] % 5) as f64);
+        let mut popped = Vec::new();
+        loop {
+            let (slot, t) = cal.min();
+            if t == f64::INFINITY {
+                break;
+            }
+            popped.push((t, slot));
+            cal.set(slot, f64::INFINITY);
+        }
+        let mut sorted = popped.clone();
+        sorted.sort_by(|a, b| a.partial_cmp(b).expect("finite"));
+        assert_eq!(popped.len(), n);
+        assert_eq!(popped, sorted);
     }
 
     /// The hold workload of an event-driven code, with bursts, far-future and infinite

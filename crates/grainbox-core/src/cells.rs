@@ -13,9 +13,20 @@ use crate::geometry::{BoxGeometry, RADIUS, Rect, SIGMA};
 /// Marks the end of a cell's list.
 pub const NONE: u32 = u32::MAX;
 
+/// The most columns, and the most rows, a grid has.
+const MAX_CELLS_PER_SIDE: usize = 2048;
+
+/// The shift of [`CellGrid::coords`]'s multiply-and-shift division.
+const ROW_SHIFT: u32 = 33;
+
 /// Fixed cost of one event (queue update, bookkeeping) in units of one pair test: the
 /// value that ran fastest (`docs/benchmarks.md`, "Cell size").
 pub const EVENT_COST: f64 = 4.0;
+
+/// ⌈2³³ / nx⌉, the multiplier of [`CellGrid::coords`]'s division by `nx`.
+fn row_reciprocal(nx: usize) -> u64 {
+    (1u64 << ROW_SHIFT).div_ceil(nx as u64)
+}
 
 /// The cell size (mm) that minimises the event loop's cost per unit time at number
 /// density `n` (per mm²). Per disk and unit of path length, cell crossings happen at
@@ -58,6 +69,9 @@ pub struct CellGrid {
     pub nx: usize,
     /// Number of rows.
     pub ny: usize,
+    /// ⌈2³³ / nx⌉: a flat index's row is a multiply and a shift with it, not a division,
+    /// exact for every index of a grid of at most 2048 × 2048 cells ([`CellGrid::coords`]).
+    nx_reciprocal: u64,
     /// First disk in flight in each cell, row-major (`cy * nx + cx`), or [`NONE`].
     pub head: Vec<u32>,
     /// First disk at rest in each cell (see `resting.rs`), or [`NONE`]: a list of its
@@ -77,7 +91,7 @@ impl CellGrid {
         let w = x_max - x_min;
         let h = y_max - y_min;
         // Keep every cell ≥ σ (plus a hair) wide, and the grid at most ~4M cells.
-        let cells = |len: f64| ((len / target).floor() as usize).clamp(1, 2048);
+        let cells = |len: f64| ((len / target).floor() as usize).clamp(1, MAX_CELLS_PER_SIDE);
         let nx = cells(w).min(((w / (SIGMA * (1.0 + 1e-9))).floor() as usize).max(1));
         let ny = cells(h).min(((h / (SIGMA * (1.0 + 1e-9))).floor() as usize).max(1));
         let (sx, sy) = (w / nx as f64, h / ny as f64);
@@ -88,6 +102,7 @@ impl CellGrid {
             sy,
             nx,
             ny,
+            nx_reciprocal: row_reciprocal(nx),
             head: vec![NONE; nx * ny],
             rest_head: vec![NONE; nx * ny],
             near: vec![0; nx * ny],
@@ -183,6 +198,48 @@ impl CellGrid {
     /// Column and row of a flat index.
     #[inline(always)]
     pub fn coords(&self, cell: usize) -> (usize, usize) {
-        (cell % self.nx, cell / self.nx)
+        // With M = ⌈2³³/nx⌉ = (2³³ + e)/nx, 0 ≤ e < nx ≤ 2¹¹, and cell < 2²²: cell·M/2³³
+        // exceeds cell/nx by cell·e/(nx·2³³) < 1/nx, too little to reach the next
+        // integer, and cell·M < 2⁵⁵ fits.
+        debug_assert!(cell < MAX_CELLS_PER_SIDE * MAX_CELLS_PER_SIDE);
+        let row = ((cell as u64 * self.nx_reciprocal) >> ROW_SHIFT) as usize;
+        (cell - row * self.nx, row)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The multiply-and-shift row of [`CellGrid::coords`] is the division's, at every row
+    /// edge of every width up to the largest grid.
+    #[test]
+    fn coords_divide_exactly_on_the_largest_grids() {
+        for nx in (1..=MAX_CELLS_PER_SIDE)
+            .step_by(7)
+            .chain([2, 3, 2047, 2048])
+        {
+            let grid = CellGrid {
+                x0: 0.0,
+                y0: 0.0,
+                sx: 1.0,
+                sy: 1.0,
+                nx,
+                ny: MAX_CELLS_PER_SIDE,
+                nx_reciprocal: row_reciprocal(nx),
+                head: Vec::new(),
+                rest_head: Vec::new(),
+                near: Vec::new(),
+            };
+            for row in (0..MAX_CELLS_PER_SIDE)
+                .step_by(31)
+                .chain([MAX_CELLS_PER_SIDE - 1])
+            {
+                for col in [0, nx / 2, nx - 1] {
+                    let cell = row * nx + col;
+                    assert_eq!(grid.coords(cell), (col, row), "nx = {nx}, cell {cell}");
+                }
+            }
+        }
     }
 }

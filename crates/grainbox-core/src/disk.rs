@@ -74,6 +74,19 @@ pub enum CellSide {
     Up,
 }
 
+impl CellSide {
+    /// The step (columns, rows) through this side: (−1, 0), (1, 0), (0, −1) or (0, 1).
+    #[inline(always)]
+    pub fn step(self) -> (isize, isize) {
+        match self {
+            CellSide::Left => (-1, 0),
+            CellSide::Right => (1, 0),
+            CellSide::Down => (0, -1),
+            CellSide::Up => (0, 1),
+        }
+    }
+}
+
 /// A disk's pending events: its earliest contact (pair or wall) and, separately, when it
 /// leaves its cell. The event queue holds the earlier of the two. Keeping the contact
 /// apart lets a cell crossing scan only the row or column of cells it brings into

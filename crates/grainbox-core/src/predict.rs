@@ -16,11 +16,10 @@ use crate::flight::{Flight, NeighbourFlight, PairClock, PairScan};
 use crate::simulation::Simulation;
 
 impl Simulation {
-    /// When disk `d` (in flight under `flight`, at the current time) leaves its cell, and
-    /// through which side.
+    /// When disk `d` (in flight under `flight`, at the current time) leaves its cell
+    /// (cx, cy), and through which side.
     #[inline(always)]
-    fn crossing(&self, d: &Disk, flight: Flight) -> (f64, CellSide) {
-        let (cx, cy) = self.grid.coords(d.cell as usize);
+    fn crossing(&self, d: &Disk, flight: Flight, (cx, cy): (usize, usize)) -> (f64, CellSide) {
         let (dt, side) = flight.cell_exit(d, self.grid.col_span(cx), self.grid.row_span(cy));
         (self.now + dt, side)
     }
@@ -218,7 +217,8 @@ impl Simulation {
     pub(super) fn predict(&self, i: usize) -> NextEvent {
         let d = self.disks[i];
         let mut e = NextEvent::NONE;
-        let (cols, rows) = self.block(&d);
+        let cell = self.grid.coords(d.cell as usize);
+        let (cols, rows) = self.block_of(cell);
         if self.n_resting > 0 && self.resting[i] {
             (e.cross_t, e.cross) = self.resting_crossing(&d);
             self.resting_locals(&d, &mut e);
@@ -227,15 +227,21 @@ impl Simulation {
         }
         // One flight law for the whole prediction.
         let flight = self.effects.flight();
-        (e.cross_t, e.cross) = self.crossing(&d, flight);
+        (e.cross_t, e.cross) = self.crossing(&d, flight, cell);
         self.locals(&d, flight, &mut e);
         self.pairs(i, &d, cols, rows, &mut e, flight);
         e
     }
 
-    /// Disk `i` has just entered its cell through `side`: only the row or column of
-    /// cells that came into reach needs scanning; its earlier contact still stands.
-    pub(super) fn predict_after_crossing(&self, i: usize, side: CellSide) -> NextEvent {
+    /// Disk `i` has just entered its cell (cx, cy) by `step` (columns, rows: one of them
+    /// ±1): only the row or column of cells that came into reach needs scanning; its
+    /// earlier contact still stands.
+    pub(super) fn predict_after_crossing(
+        &self,
+        i: usize,
+        (cx, cy): (usize, usize),
+        (dx, dy): (isize, isize),
+    ) -> NextEvent {
         let d = self.disks[i];
         let mut e = self.next[i];
         let resting = self.n_resting > 0 && self.resting[i];
@@ -244,19 +250,18 @@ impl Simulation {
             (e.cross_t, e.cross) = self.resting_crossing(&d);
             self.resting_locals(&d, &mut e);
         } else {
-            (e.cross_t, e.cross) = self.crossing(&d, flight);
+            (e.cross_t, e.cross) = self.crossing(&d, flight, (cx, cy));
             self.locals(&d, flight, &mut e);
         }
-        let (cx, cy) = self.grid.coords(d.cell as usize);
-        let (nx, ny) = (self.grid.nx, self.grid.ny);
-        let (cols, rows) = self.block(&d);
-        let (cols, rows) = match side {
-            CellSide::Right if cx + 1 < nx => ((cx + 1, cx + 1), rows),
-            CellSide::Left if cx >= 1 => ((cx - 1, cx - 1), rows),
-            CellSide::Up if cy + 1 < ny => (cols, (cy + 1, cy + 1)),
-            CellSide::Down if cy >= 1 => (cols, (cy - 1, cy - 1)),
-            _ => return e,
-        };
+        // The column (or row) beyond the new cell, in the direction of the step; none past
+        // the grid's edge. Selects, not a branch on the direction: it is random.
+        let (ax, ay) = (cx.wrapping_add_signed(dx), cy.wrapping_add_signed(dy));
+        if ax >= self.grid.nx || ay >= self.grid.ny {
+            return e;
+        }
+        let (cols, rows) = self.block_of((cx, cy));
+        let cols = if dx != 0 { (ax, ax) } else { cols };
+        let rows = if dy != 0 { (ay, ay) } else { rows };
         if resting {
             self.pairs_of_resting(&d, cols, rows, &mut e);
         } else {
@@ -319,9 +324,11 @@ fn scan_block<N: NeighbourFlight, C: PairClock>(
     let (x, y, vx, vy) = (d.x, d.y, d.vx, d.vy);
     let (head, nx, disks) = (&sim.grid.head[..], sim.grid.nx, &sim.disks[..]);
     let mut best = clock.reading(e.t - sim.now);
-    for row in rows.0..=rows.1 {
-        for col in cols.0..=cols.1 {
-            let mut j = head[row * nx + col];
+    // Half-open ranges and one slice per row: an inclusive range's loop tests an extra
+    // flag each turn, and each cell's head would be bounds-checked on its own.
+    for row in rows.0..rows.1 + 1 {
+        for &first in &head[row * nx + cols.0..row * nx + cols.1 + 1] {
+            let mut j = first;
             while j != NONE {
                 let o = &disks[j as usize];
                 if j as usize != i {

@@ -3,7 +3,7 @@
 use crate::calendar::CalendarQueue;
 use crate::cells::{CellGrid, NONE};
 use crate::counters::EventCounters;
-use crate::disk::{CellSide, Disk, EventKind, NextEvent};
+use crate::disk::{Disk, EventKind, NextEvent};
 use crate::dynamics::NEVER;
 use crate::effects::{Effects, LocalKind, PerLocalKind, Systems, Touch};
 use crate::flight::DecayClock;
@@ -533,16 +533,13 @@ impl Simulation {
         if e.crosses_first() {
             self.sync(i);
             self.counters.cell += 1;
+            // The new cell by arithmetic, not a branch on the side (which is random).
             let (cx, cy) = self.grid.coords(self.disks[i].cell as usize);
-            let (cx, cy) = match e.cross {
-                CellSide::Left => (cx - 1, cy),
-                CellSide::Right => (cx + 1, cy),
-                CellSide::Down => (cx, cy - 1),
-                CellSide::Up => (cx, cy + 1),
-            };
+            let (dx, dy) = e.cross.step();
+            let (cx, cy) = (cx.wrapping_add_signed(dx), cy.wrapping_add_signed(dy));
             self.unlink(i);
             self.link(i, self.grid.index(cx, cy));
-            let e = self.predict_after_crossing(i, e.cross);
+            let e = self.predict_after_crossing(i, (cx, cy), (dx, dy));
             self.next[i] = e;
             self.queue.set(i, e.time());
             return;

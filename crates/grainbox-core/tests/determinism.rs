@@ -88,7 +88,7 @@ fn scripted_run_2(seed: u64) -> u64 {
 }
 
 /// The golden hash of `scripted_run_2(1)` (see [`GOLDEN`]).
-const GOLDEN_2: u64 = 0x8c0a_73bf_4998_9cc8;
+const GOLDEN_2: u64 = 0x0907_ea0d_dbc1_2c42;
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]

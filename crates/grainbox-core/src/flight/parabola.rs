@@ -83,6 +83,30 @@ pub fn cell_exit(
         best = ((x_lo - d.x) / d.vx).max(0.0);
         side = CellSide::Left;
     }
+    if g > 0.0 {
+        // Gravity pulls down: a disk moving up that reaches the top edge does so before its
+        // apex (t ≤ vy/g), long before it could fall back to the bottom edge (t ≥ 2·vy/g),
+        // so the bottom is solved only when the top is out of reach. The same comparisons
+        // as below, one square root fewer.
+        if d.vy > 0.0 && y_hi < f64::INFINITY {
+            let t = plane_contact_time(y_hi - d.y, -d.vy, g);
+            if t < NEVER {
+                return if t < best {
+                    (t, CellSide::Up)
+                } else {
+                    (best, side)
+                };
+            }
+        }
+        if y_lo > f64::NEG_INFINITY {
+            let t = plane_contact_time(d.y - y_lo, d.vy, -g);
+            if t < best {
+                best = t;
+                side = CellSide::Down;
+            }
+        }
+        return (best, side);
+    }
     if y_hi < f64::INFINITY {
         let t = plane_contact_time(y_hi - d.y, -d.vy, g);
         if t < best {
