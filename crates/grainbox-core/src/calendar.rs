@@ -32,9 +32,6 @@ const WIDTH_ENTRIES: f64 = 1.0;
 /// every entry) less often.
 const BINS_PER_SLOT: usize = 8;
 
-/// Marks "no slot" in the links.
-const NIL: u32 = u32::MAX;
-
 /// Where a slot's entry is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Place {
@@ -55,13 +52,15 @@ pub struct CalendarQueue {
     times: Vec<f64>,
     /// Where each slot is.
     place: Vec<Place>,
-    /// Links of the bin and overflow lists.
+    /// Links of the bin and overflow lists: circular, each through a sentinel of its own
+    /// after the slots (bin b's at `slots + b`, the overflow's last), so that linking and
+    /// unlinking never test for an end (the tests mispredicted).
     next: Vec<u32>,
     prev: Vec<u32>,
-    /// First slot of each bin of the window.
-    bins: Vec<u32>,
-    /// First slot of the overflow list.
-    overflow: u32,
+    /// Number of slots: the first sentinel.
+    slots: usize,
+    /// Number of bins of the window.
+    nbins: usize,
     /// Entries in the bins' lists (not the heap, not the overflow).
     in_bins: usize,
     /// The current bin's entries, in heap order.
@@ -81,10 +80,10 @@ impl CalendarQueue {
         Self {
             times: vec![f64::INFINITY; slots],
             place: vec![Place::Never; slots],
-            next: vec![NIL; slots],
-            prev: vec![NIL; slots],
-            bins: vec![NIL; nbins],
-            overflow: NIL,
+            next: (0..(slots + nbins + 1) as u32).collect(),
+            prev: (0..(slots + nbins + 1) as u32).collect(),
+            slots,
+            nbins,
             in_bins: 0,
             heap: Vec::with_capacity(64),
             t0: 0.0,
@@ -102,9 +101,11 @@ impl CalendarQueue {
     /// window starts at the earliest time and the bin width is fitted to the times.
     pub fn rebuild(&mut self) {
         self.heap.clear();
-        self.bins.fill(NIL);
+        for s in self.slots..self.next.len() {
+            self.next[s] = s as u32;
+            self.prev[s] = s as u32;
+        }
         self.in_bins = 0;
-        self.overflow = NIL;
         for slot in 0..self.times.len() {
             self.place[slot] = Place::Never;
             if self.times[slot] < f64::INFINITY {
@@ -163,13 +164,13 @@ impl CalendarQueue {
                 if target == Target::Bin(b) {
                     return;
                 }
-                self.unlink_bin(slot, b as usize);
+                self.unlink_bin(slot);
             }
             Place::Overflow => {
                 if target == Target::Overflow {
                     return;
                 }
-                self.unlink_overflow(slot);
+                self.unlink(slot);
             }
             Place::Never => {}
         }
@@ -189,7 +190,7 @@ impl CalendarQueue {
         let k = ((time - self.t0) * self.inv_width) as i64;
         if k <= self.cur as i64 {
             Target::Heap
-        } else if k < self.bins.len() as i64 {
+        } else if k < self.nbins as i64 {
             Target::Bin(k as u32)
         } else {
             Target::Overflow
@@ -210,7 +211,7 @@ impl CalendarQueue {
     fn refill(&mut self) {
         loop {
             if self.in_bins == 0 {
-                if self.overflow == NIL {
+                if self.next[self.overflow()] as usize == self.overflow() {
                     return;
                 }
                 self.restart_window();
@@ -220,12 +221,14 @@ impl CalendarQueue {
                 continue;
             }
             self.cur += 1;
-            let mut s = self.bins[self.cur];
-            if s == NIL {
+            let sentinel = self.slots + self.cur;
+            let mut s = self.next[sentinel];
+            if s as usize == sentinel {
                 continue;
             }
-            self.bins[self.cur] = NIL;
-            while s != NIL {
+            self.next[sentinel] = sentinel as u32;
+            self.prev[sentinel] = sentinel as u32;
+            while s as usize != sentinel {
                 let n = self.next[s as usize];
                 self.in_bins -= 1;
                 self.place[s as usize] = Place::Heap(self.heap.len() as u32);
@@ -244,8 +247,9 @@ impl CalendarQueue {
     fn restart_window(&mut self) {
         debug_assert!(self.heap.is_empty() && self.in_bins == 0);
         let (mut count, mut t_min, mut sum) = (0usize, f64::INFINITY, 0.0);
-        let mut s = self.overflow;
-        while s != NIL {
+        let overflow = self.overflow();
+        let mut s = self.next[overflow];
+        while s as usize != overflow {
             let t = self.times[s as usize];
             count += 1;
             t_min = t_min.min(t);
@@ -266,9 +270,12 @@ impl CalendarQueue {
         };
         self.t0 = t_min;
         self.cur = 0;
-        let mut s = self.overflow;
-        self.overflow = NIL;
-        while s != NIL {
+        // The old list ends at the sentinel; each entry's successor is read before it is
+        // filed again (perhaps into this list, which starts empty).
+        let mut s = self.next[overflow];
+        self.next[overflow] = overflow as u32;
+        self.prev[overflow] = overflow as u32;
+        while s as usize != overflow {
             let n = self.next[s as usize];
             let target = self.target(self.times[s as usize]);
             self.file(s as usize, target);
@@ -276,56 +283,47 @@ impl CalendarQueue {
         }
     }
 
+    /// The overflow list's sentinel.
+    #[inline(always)]
+    fn overflow(&self) -> usize {
+        self.slots + self.nbins
+    }
+
+    /// Links `slot` first in the list of `sentinel`.
+    #[inline(always)]
+    fn link_after(&mut self, slot: usize, sentinel: usize) {
+        let head = self.next[sentinel];
+        self.next[slot] = head;
+        self.prev[slot] = sentinel as u32;
+        self.prev[head as usize] = slot as u32;
+        self.next[sentinel] = slot as u32;
+    }
+
+    /// Takes `slot` out of its list.
+    #[inline(always)]
+    fn unlink(&mut self, slot: usize) {
+        let (p, n) = (self.prev[slot], self.next[slot]);
+        self.next[p as usize] = n;
+        self.prev[n as usize] = p;
+    }
+
     #[inline(always)]
     fn link_bin(&mut self, slot: usize, b: usize) {
-        let head = self.bins[b];
-        self.next[slot] = head;
-        self.prev[slot] = NIL;
-        if head != NIL {
-            self.prev[head as usize] = slot as u32;
-        }
-        self.bins[b] = slot as u32;
+        self.link_after(slot, self.slots + b);
         self.place[slot] = Place::Bin(b as u32);
         self.in_bins += 1;
     }
 
     #[inline(always)]
-    fn unlink_bin(&mut self, slot: usize, b: usize) {
-        let (p, n) = (self.prev[slot], self.next[slot]);
-        if p == NIL {
-            self.bins[b] = n;
-        } else {
-            self.next[p as usize] = n;
-        }
-        if n != NIL {
-            self.prev[n as usize] = p;
-        }
+    fn unlink_bin(&mut self, slot: usize) {
+        self.unlink(slot);
         self.in_bins -= 1;
     }
 
     #[inline(always)]
     fn push_overflow(&mut self, slot: usize) {
-        let head = self.overflow;
-        self.next[slot] = head;
-        self.prev[slot] = NIL;
-        if head != NIL {
-            self.prev[head as usize] = slot as u32;
-        }
-        self.overflow = slot as u32;
+        self.link_after(slot, self.overflow());
         self.place[slot] = Place::Overflow;
-    }
-
-    #[inline(always)]
-    fn unlink_overflow(&mut self, slot: usize) {
-        let (p, n) = (self.prev[slot], self.next[slot]);
-        if p == NIL {
-            self.overflow = n;
-        } else {
-            self.next[p as usize] = n;
-        }
-        if n != NIL {
-            self.prev[n as usize] = p;
-        }
     }
 
     /// Whether slot `a`, at time `ta`, comes before slot `b`: by time, and a tie by slot,
@@ -334,7 +332,8 @@ impl CalendarQueue {
     #[inline(always)]
     fn before(&self, (ta, a): (f64, u32), b: u32) -> bool {
         let tb = self.times[b as usize];
-        ta < tb || (ta == tb && a < b)
+        // `|` and `&`, not `||` and `&&`: no branch on the (random) first comparison.
+        (ta < tb) | ((ta == tb) & (a < b))
     }
 
     /// The entry at heap position `i`: (time, slot).

@@ -306,6 +306,10 @@ impl PairScan for BlockPairs<'_> {
     }
 }
 
+/// Slots of [`scan_block`]'s ring of pending disks: a power of two above the 9 cells of a
+/// block.
+const PENDING: usize = 16;
+
 /// [`BlockPairs::scan`] with its parts as arguments.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
@@ -324,22 +328,34 @@ fn scan_block<N: NeighbourFlight, C: PairClock>(
     let (x, y, vx, vy) = (d.x, d.y, d.vx, d.vy);
     let (head, nx, disks) = (&sim.grid.head[..], sim.grid.nx, &sim.disks[..]);
     let mut best = clock.reading(e.t - sim.now);
-    // Half-open ranges and one slice per row: an inclusive range's loop tests an extra
-    // flag each turn, and each cell's head would be bounds-checked on its own.
+    // The cells' lists are walked together through a ring of pending disks: each cell's
+    // first disk, then each disk's successor, appended without a branch. The walk ends on
+    // one test (the ring is empty) instead of one per cell, and that exit is the only
+    // branch whose outcome depends on how many disks a cell holds: walking each list on
+    // its own mispredicts about once per cell. Every disk in the block is tested once.
+    // Pending entries never outnumber the block's cells (each disk taken adds at most its
+    // successor), so a ring of `PENDING` slots holds them.
+    let mut pending = [NONE; PENDING];
+    let mut filled = 0usize;
     for row in rows.0..rows.1 + 1 {
         for &first in &head[row * nx + cols.0..row * nx + cols.1 + 1] {
-            let mut j = first;
-            while j != NONE {
-                let o = &disks[j as usize];
-                if j as usize != i {
-                    let (ox, oy, ovx, ovy) = neighbours.fly(j as usize, o);
-                    let t = pair_contact_time(ox - x, oy - y, ovx - vx, ovy - vy, 1.0);
-                    if t < best {
-                        best = t;
-                        clock.hit(e, t, j, o.count);
-                    }
-                }
-                j = o.next;
+            pending[filled] = first;
+            filled += (first != NONE) as usize;
+        }
+    }
+    let mut taken = 0usize;
+    while taken != filled {
+        let j = pending[taken % PENDING];
+        taken += 1;
+        let o = &disks[j as usize];
+        pending[filled % PENDING] = o.next;
+        filled += (o.next != NONE) as usize;
+        if j as usize != i {
+            let (ox, oy, ovx, ovy) = neighbours.fly(j as usize, o);
+            let t = pair_contact_time(ox - x, oy - y, ovx - vx, ovy - vy, 1.0);
+            if t < best {
+                best = t;
+                clock.hit(e, t, j, o.count);
             }
         }
     }

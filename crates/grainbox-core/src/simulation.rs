@@ -292,32 +292,35 @@ impl Simulation {
         }
     }
 
+    /// Lists disk `i` first in `cell`. Without a branch on whether the cell was empty (it
+    /// is random, and mispredicted): the old head's back link is written to `i` itself when
+    /// there is none, and then overwritten.
     #[inline(always)]
     pub(super) fn link(&mut self, i: usize, cell: usize) {
         let head = self.heads(i)[cell];
+        let back = if head != NONE { head as usize } else { i };
+        self.disks[back].prev = i as u32;
         let d = &mut self.disks[i];
         d.cell = cell as u32;
         d.prev = NONE;
         d.next = head;
-        if head != NONE {
-            self.disks[head as usize].prev = i as u32;
-        }
         self.heads(i)[cell] = i as u32;
     }
 
+    /// Takes disk `i` out of its cell's list, without a branch on its place in it: a link
+    /// that does not exist is written to `i` itself (whose links are stale from here on).
     #[inline(always)]
     pub(super) fn unlink(&mut self, i: usize) {
         let Disk {
             prev, next, cell, ..
         } = self.disks[i];
-        if prev == NONE {
-            self.heads(i)[cell as usize] = next;
-        } else {
-            self.disks[prev as usize].next = next;
-        }
-        if next != NONE {
-            self.disks[next as usize].prev = prev;
-        }
+        let heads = self.heads(i);
+        let head = &mut heads[cell as usize];
+        *head = if prev == NONE { next } else { *head };
+        let before = if prev == NONE { i } else { prev as usize };
+        self.disks[before].next = next;
+        let after = if next != NONE { next as usize } else { i };
+        self.disks[after].prev = prev;
     }
 
     /// Brings disk `i` to the current time (one at rest keeps its state).

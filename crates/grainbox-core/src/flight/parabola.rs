@@ -65,6 +65,14 @@ pub fn pair_contact_time(dx: f64, dy: f64, dvx: f64, dvy: f64, sigma_sq: f64) ->
     c / (-b + disc.sqrt())
 }
 
+/// `a` if `choose`, else `b`, by masking bits: the compiler turns an `if` between two floats
+/// into a branch, which mispredicts half the time when `choose` is random.
+#[inline(always)]
+fn select(choose: bool, a: f64, b: f64) -> f64 {
+    let mask = (choose as u64).wrapping_neg();
+    f64::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
+}
+
 /// Time (s) until a disk `d` in flight under gravity `g` (mm/s²) leaves the cell spanning
 /// `xs` × `ys` (mm; infinite ends are never crossed), and through which side.
 #[inline(always)]
@@ -74,15 +82,17 @@ pub fn cell_exit(
     (x_lo, x_hi): (f64, f64),
     (y_lo, y_hi): (f64, f64),
 ) -> (f64, CellSide) {
-    let mut best = NEVER;
-    let mut side = CellSide::Up;
-    if d.vx > 0.0 && x_hi < f64::INFINITY {
-        best = ((x_hi - d.x) / d.vx).max(0.0);
-        side = CellSide::Right;
-    } else if d.vx < 0.0 && x_lo > f64::NEG_INFINITY {
-        best = ((x_lo - d.x) / d.vx).max(0.0);
-        side = CellSide::Left;
-    }
+    // The side edge ahead, by selects rather than branches (the sign of vx is random): an
+    // infinite edge gives an infinite time (its sign is vx's), and vx = 0 none.
+    let right = d.vx > 0.0;
+    let edge = select(right, x_hi, x_lo);
+    let t = ((edge - d.x) / d.vx).max(0.0);
+    let mut best = if d.vx == 0.0 { NEVER } else { t };
+    let mut side = match (best < NEVER, right) {
+        (false, _) => CellSide::Up,
+        (true, true) => CellSide::Right,
+        (true, false) => CellSide::Left,
+    };
     if g > 0.0 {
         // Gravity pulls down: a disk moving up that reaches the top edge does so before its
         // apex (t ≤ vy/g), long before it could fall back to the bottom edge (t ≥ 2·vy/g),
