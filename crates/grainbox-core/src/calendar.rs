@@ -61,6 +61,10 @@ pub struct CalendarQueue {
     slots: usize,
     /// Number of bins of the window.
     nbins: usize,
+    /// Bit b (of word b / 64) set when bin b's list is not empty: the next bin with
+    /// entries is a bit search, not a test per bin (an empty bin is common at one entry
+    /// per bin, and each test of one mispredicted).
+    occupied: Vec<u64>,
     /// Entries in the bins' lists (not the heap, not the overflow).
     in_bins: usize,
     /// The current bin's entries, in heap order.
@@ -84,6 +88,7 @@ impl CalendarQueue {
             prev: (0..(slots + nbins + 1) as u32).collect(),
             slots,
             nbins,
+            occupied: vec![0; nbins.div_ceil(64)],
             in_bins: 0,
             heap: Vec::with_capacity(64),
             t0: 0.0,
@@ -106,6 +111,7 @@ impl CalendarQueue {
             self.prev[s] = s as u32;
         }
         self.in_bins = 0;
+        self.occupied.fill(0);
         for slot in 0..self.times.len() {
             self.place[slot] = Place::Never;
             if self.times[slot] < f64::INFINITY {
@@ -164,7 +170,7 @@ impl CalendarQueue {
                 if target == Target::Bin(b) {
                     return;
                 }
-                self.unlink_bin(slot);
+                self.unlink_bin(slot, b as usize);
             }
             Place::Overflow => {
                 if target == Target::Overflow {
@@ -220,12 +226,19 @@ impl CalendarQueue {
                 }
                 continue;
             }
-            self.cur += 1;
+            // The first bin after the current one with entries: bins up to the current
+            // one are empty (their times are filed in the heap), and some later one is not.
+            let from = self.cur + 1;
+            let mut word = from / 64;
+            let mut bits = self.occupied[word] & (u64::MAX << (from % 64));
+            while bits == 0 {
+                word += 1;
+                bits = self.occupied[word];
+            }
+            self.cur = word * 64 + bits.trailing_zeros() as usize;
+            self.occupied[word] &= !(1u64 << (self.cur % 64));
             let sentinel = self.slots + self.cur;
             let mut s = self.next[sentinel];
-            if s as usize == sentinel {
-                continue;
-            }
             self.next[sentinel] = sentinel as u32;
             self.prev[sentinel] = sentinel as u32;
             while s as usize != sentinel {
@@ -312,12 +325,18 @@ impl CalendarQueue {
         self.link_after(slot, self.slots + b);
         self.place[slot] = Place::Bin(b as u32);
         self.in_bins += 1;
+        self.occupied[b / 64] |= 1u64 << (b % 64);
     }
 
+    /// Takes `slot` out of bin `b`'s list; the bin's bit is cleared, without a branch, if
+    /// that emptied it.
     #[inline(always)]
-    fn unlink_bin(&mut self, slot: usize) {
+    fn unlink_bin(&mut self, slot: usize, b: usize) {
         self.unlink(slot);
         self.in_bins -= 1;
+        let sentinel = self.slots + b;
+        let emptied = (self.next[sentinel] as usize == sentinel) as u64;
+        self.occupied[b / 64] &= !(emptied << (b % 64));
     }
 
     #[inline(always)]

@@ -61,7 +61,7 @@ pub enum EventKind {
     Local(crate::effects::Slot),
 }
 
-/// The side of a cell a disk leaves through.
+/// The side of a cell a disk leaves through (in the order of [`CellSide::step`]'s table).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CellSide {
     /// Towards −x.
@@ -76,14 +76,12 @@ pub enum CellSide {
 
 impl CellSide {
     /// The step (columns, rows) through this side: (−1, 0), (1, 0), (0, −1) or (0, 1).
+    /// A table read, not a `match` (which compiles to a jump table: an indirect branch on a
+    /// random side, mispredicted most of the time).
     #[inline(always)]
     pub fn step(self) -> (isize, isize) {
-        match self {
-            CellSide::Left => (-1, 0),
-            CellSide::Right => (1, 0),
-            CellSide::Down => (0, -1),
-            CellSide::Up => (0, 1),
-        }
+        const STEPS: [(isize, isize); 4] = [(-1, 0), (1, 0), (0, -1), (0, 1)];
+        STEPS[self as usize]
     }
 }
 

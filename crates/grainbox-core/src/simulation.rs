@@ -316,7 +316,7 @@ impl Simulation {
         } = self.disks[i];
         let heads = self.heads(i);
         let head = &mut heads[cell as usize];
-        *head = if prev == NONE { next } else { *head };
+        *head = std::hint::select_unpredictable(prev == NONE, next, *head);
         let before = if prev == NONE { i } else { prev as usize };
         self.disks[before].next = next;
         let after = if next != NONE { next as usize } else { i };

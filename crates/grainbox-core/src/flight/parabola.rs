@@ -50,27 +50,17 @@ pub fn plane_contact_time(h0: f64, vn: f64, an: f64) -> f64 {
 #[inline(always)]
 pub fn pair_contact_time(dx: f64, dy: f64, dvx: f64, dvy: f64, sigma_sq: f64) -> f64 {
     let b = dx * dvx + dy * dvy;
-    if b >= 0.0 {
-        return NEVER;
-    }
     let c = dx * dx + dy * dy - sigma_sq;
-    if c <= 0.0 {
-        return 0.0;
-    }
     let a = dvx * dvx + dvy * dvy;
     let disc = b * b - a * c;
-    if disc < 0.0 {
-        return NEVER;
+    // One branch, on the outcome that is rare in a pair scan (approaching, and meeting),
+    // not one on approaching alone, which is a coin toss per neighbour. An overlapping
+    // pair (c ≤ 0) that approaches has disc ≥ b² > 0, and its root c/(…) ≤ 0 clamps to 0.
+    if (b < 0.0) & (disc >= 0.0) {
+        (c / (-b + disc.sqrt())).max(0.0)
+    } else {
+        NEVER
     }
-    c / (-b + disc.sqrt())
-}
-
-/// `a` if `choose`, else `b`, by masking bits: the compiler turns an `if` between two floats
-/// into a branch, which mispredicts half the time when `choose` is random.
-#[inline(always)]
-fn select(choose: bool, a: f64, b: f64) -> f64 {
-    let mask = (choose as u64).wrapping_neg();
-    f64::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
 }
 
 /// Time (s) until a disk `d` in flight under gravity `g` (mm/s²) leaves the cell spanning
@@ -82,10 +72,10 @@ pub fn cell_exit(
     (x_lo, x_hi): (f64, f64),
     (y_lo, y_hi): (f64, f64),
 ) -> (f64, CellSide) {
-    // The side edge ahead, by selects rather than branches (the sign of vx is random): an
+    // The side edge ahead, by a select rather than a branch (the sign of vx is random): an
     // infinite edge gives an infinite time (its sign is vx's), and vx = 0 none.
     let right = d.vx > 0.0;
-    let edge = select(right, x_hi, x_lo);
+    let edge = std::hint::select_unpredictable(right, x_hi, x_lo);
     let t = ((edge - d.x) / d.vx).max(0.0);
     let mut best = if d.vx == 0.0 { NEVER } else { t };
     let mut side = match (best < NEVER, right) {
