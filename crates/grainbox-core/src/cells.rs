@@ -23,6 +23,18 @@ const ROW_SHIFT: u32 = 33;
 /// value that ran fastest (`docs/benchmarks.md`, "Cell size").
 pub const EVENT_COST: f64 = 4.0;
 
+/// The `n + 1` edges of `n` cells of `size` from `origin`: `origin + k·size`, the first and
+/// last infinite.
+fn edges(origin: f64, size: f64, n: usize) -> Vec<f64> {
+    (0..=n)
+        .map(|k| match k {
+            0 => f64::NEG_INFINITY,
+            k if k == n => f64::INFINITY,
+            k => origin + k as f64 * size,
+        })
+        .collect()
+}
+
 /// ⌈2³³ / nx⌉, the multiplier of [`CellGrid::coords`]'s division by `nx`.
 fn row_reciprocal(nx: usize) -> u64 {
     (1u64 << ROW_SHIFT).div_ceil(nx as u64)
@@ -72,6 +84,11 @@ pub struct CellGrid {
     /// ⌈2³³ / nx⌉: a flat index's row is a multiply and a shift with it, not a division,
     /// exact for every index of a grid of at most 2048 × 2048 cells ([`CellGrid::coords`]).
     nx_reciprocal: u64,
+    /// Column edges, mm: column cx spans `col_edges[cx]..col_edges[cx + 1]`, the outer ends
+    /// infinite (two loads per span, not two tests and two products).
+    col_edges: Vec<f64>,
+    /// Row edges, mm, likewise.
+    row_edges: Vec<f64>,
     /// First disk in flight in each cell, row-major (`cy * nx + cx`), or [`NONE`].
     pub head: Vec<u32>,
     /// First disk at rest in each cell (see `resting.rs`), or [`NONE`]: a list of its
@@ -103,6 +120,8 @@ impl CellGrid {
             nx,
             ny,
             nx_reciprocal: row_reciprocal(nx),
+            col_edges: edges(x_min, sx, nx),
+            row_edges: edges(y_min, sy, ny),
             head: vec![NONE; nx * ny],
             rest_head: vec![NONE; nx * ny],
             near: vec![0; nx * ny],
@@ -145,33 +164,15 @@ impl CellGrid {
     /// x range of column `cx`; the outer columns extend to ±∞.
     #[inline(always)]
     pub fn col_span(&self, cx: usize) -> (f64, f64) {
-        let lo = if cx == 0 {
-            f64::NEG_INFINITY
-        } else {
-            self.x0 + cx as f64 * self.sx
-        };
-        let hi = if cx + 1 == self.nx {
-            f64::INFINITY
-        } else {
-            self.x0 + (cx + 1) as f64 * self.sx
-        };
-        (lo, hi)
+        let edges = &self.col_edges[cx..cx + 2];
+        (edges[0], edges[1])
     }
 
     /// y range of row `cy`; the outer rows extend to ±∞.
     #[inline(always)]
     pub fn row_span(&self, cy: usize) -> (f64, f64) {
-        let lo = if cy == 0 {
-            f64::NEG_INFINITY
-        } else {
-            self.y0 + cy as f64 * self.sy
-        };
-        let hi = if cy + 1 == self.ny {
-            f64::INFINITY
-        } else {
-            self.y0 + (cy + 1) as f64 * self.sy
-        };
-        (lo, hi)
+        let edges = &self.row_edges[cy..cy + 2];
+        (edges[0], edges[1])
     }
 
     /// The cell (column, row) that contains (x, y).
@@ -227,6 +228,8 @@ mod tests {
                 nx,
                 ny: MAX_CELLS_PER_SIDE,
                 nx_reciprocal: row_reciprocal(nx),
+                col_edges: edges(0.0, 1.0, nx),
+                row_edges: edges(0.0, 1.0, MAX_CELLS_PER_SIDE),
                 head: Vec::new(),
                 rest_head: Vec::new(),
                 near: Vec::new(),
