@@ -335,6 +335,7 @@ fn scan_block<N: NeighbourFlight, C: PairClock>(
     // its own mispredicts about once per cell. Every disk in the block is tested once.
     // Pending entries never outnumber the block's cells (each disk taken adds at most its
     // successor), so a ring of `PENDING` slots holds them.
+    debug_assert!((rows.1 + 1 - rows.0) * (cols.1 + 1 - cols.0) < PENDING);
     let mut pending = [NONE; PENDING];
     let mut filled = 0usize;
     for row in rows.0..rows.1 + 1 {
