@@ -115,7 +115,9 @@ impl Sampler for RunSampler {
             let bin = self.bin;
             let counts = &mut self.counts;
             sim.for_each_disk(|_, y, _, _| {
-                let k = ((y / bin).floor().max(0.0) as usize).min(last);
+                // Truncation is the floor here (a negative height saturates to 0): no
+                // libm call per disk.
+                let k = ((y / bin) as usize).min(last);
                 counts[k] += 1.0;
             });
             self.samples += 1;

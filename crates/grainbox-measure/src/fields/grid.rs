@@ -129,9 +129,11 @@ impl Grid {
         if y.is_nan() || y > self.y_max {
             return None;
         }
-        let iy = ((y / self.cell).floor().max(0.0) as usize).min(self.ny - 1);
-        let fx = ((x - self.x0) / self.cell).floor().max(0.0) as usize;
-        let ix = fx.min(self.nx - 1);
+        // `as usize` truncates and saturates (a negative quotient gives 0, NaN gives 0, +∞
+        // the largest), so it is `floor().max(0.0) as usize` without `floor`, which is a
+        // libm call on the x86-64 baseline: two per disk and sample were 4 % of a run.
+        let iy = ((y / self.cell) as usize).min(self.ny - 1);
+        let ix = (((x - self.x0) / self.cell) as usize).min(self.nx - 1);
         Some(iy * self.nx + ix)
     }
 }
