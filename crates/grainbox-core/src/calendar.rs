@@ -32,6 +32,11 @@ const WIDTH_ENTRIES: f64 = 1.0;
 /// every entry) less often.
 const BINS_PER_SLOT: usize = 8;
 
+/// The most bins (a power of two): their sentinels' links and the bitmap stay within
+/// ~130 kB, in the core's L2 cache beside the disks; above it the window shrinks towards
+/// one bin per slot.
+const MAX_BINS: usize = 1 << 14;
+
 /// Where a slot's entry is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Place {
@@ -80,7 +85,9 @@ pub struct CalendarQueue {
 impl CalendarQueue {
     /// A queue with `slots` entries, every time infinite.
     pub fn new(slots: usize) -> Self {
-        let nbins = (slots.next_power_of_two() * BINS_PER_SLOT).max(16);
+        let nbins = (slots.next_power_of_two() * BINS_PER_SLOT)
+            .min(MAX_BINS.max(slots.next_power_of_two()))
+            .max(16);
         Self {
             times: vec![f64::INFINITY; slots],
             place: vec![Place::Never; slots],
