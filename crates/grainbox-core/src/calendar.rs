@@ -85,8 +85,9 @@ pub struct CalendarQueue {
 impl CalendarQueue {
     /// A queue with `slots` entries, every time infinite.
     pub fn new(slots: usize) -> Self {
-        let nbins = (slots.next_power_of_two() * BINS_PER_SLOT)
-            .min(MAX_BINS.max(slots.next_power_of_two()))
+        let slots_up = slots.next_power_of_two();
+        let nbins = (slots_up * BINS_PER_SLOT)
+            .min(MAX_BINS.max(slots_up))
             .max(16);
         Self {
             times: vec![f64::INFINITY; slots],
@@ -224,7 +225,7 @@ impl CalendarQueue {
     fn refill(&mut self) {
         loop {
             if self.in_bins == 0 {
-                if self.next[self.overflow()] as usize == self.overflow() {
+                if self.is_empty_list(self.overflow()) {
                     return;
                 }
                 self.restart_window();
@@ -309,6 +310,12 @@ impl CalendarQueue {
         self.slots + self.nbins
     }
 
+    /// Whether the list of `sentinel` holds no slot.
+    #[inline(always)]
+    fn is_empty_list(&self, sentinel: usize) -> bool {
+        self.next[sentinel] as usize == sentinel
+    }
+
     /// Links `slot` first in the list of `sentinel`.
     #[inline(always)]
     fn link_after(&mut self, slot: usize, sentinel: usize) {
@@ -341,8 +348,7 @@ impl CalendarQueue {
     fn unlink_bin(&mut self, slot: usize, b: usize) {
         self.unlink(slot);
         self.in_bins -= 1;
-        let sentinel = self.slots + b;
-        let emptied = (self.next[sentinel] as usize == sentinel) as u64;
+        let emptied = self.is_empty_list(self.slots + b) as u64;
         self.occupied[b / 64] &= !(emptied << (b % 64));
     }
 

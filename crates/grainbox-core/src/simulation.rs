@@ -307,8 +307,9 @@ impl Simulation {
         self.heads(i)[cell] = i as u32;
     }
 
-    /// Takes disk `i` out of its cell's list, without a branch on its place in it: a link
-    /// that does not exist is written to `i` itself (whose links are stale from here on).
+    /// Takes disk `i` out of its cell's list, without a branch on its place in it: where it
+    /// has no neighbour before (after) it, its own forward (back) link is written instead,
+    /// with the value it already holds.
     #[inline(always)]
     pub(super) fn unlink(&mut self, i: usize) {
         let Disk {
